@@ -55,6 +55,11 @@ const TetMesh& Mesher::remesh(model::ParticleCloud& cloud, const model::Solids& 
     clock.restart();
     find_boundary_faces(mesh_, cloud.flags());
     update_node_state(mesh_, cloud);
+    if (params_.alpha_shape.drop_contact_wedges &&
+        drop_contact_wedges(mesh_, cloud.position(), cloud.flags(), 0.5 * mesh_.h) > 0) {
+        find_boundary_faces(mesh_, cloud.flags());
+        update_node_state(mesh_, cloud);
+    }
     if (params_.track_distortion) reference_quality_ = kept_quality(mesh_, cloud.position());
     timings_.boundary = clock.seconds();
     return mesh_;

@@ -16,6 +16,9 @@ enum class TetStatus : std::uint8_t {
     fixed_only, ///< all four nodes are wall and/or basal nodes
     in_solid,   ///< centroid inside a wall or below a sliding surface
     sliver,     ///< volume < sliver_fraction * mean volume
+    /// a contact-line wedge: wall/basal nodes and moving nodes, all of them on the free
+    /// surface (boundary.hpp, drop_contact_wedges)
+    contact_wedge,
 };
 
 struct TetMesh {

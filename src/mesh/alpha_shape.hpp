@@ -16,6 +16,8 @@ struct AlphaShapeParams {
     /// Drop a tet whose volume is below this fraction of the mean volume of the tets that pass
     /// the other criteria: such slivers carry no volume and wreck the conditioning.
     real sliver_fraction = 1e-3;
+    /// Drop the contact-line wedges after the free surface is known (boundary.hpp).
+    bool drop_contact_wedges = true;
 };
 
 /// Alpha criterion: R_e > alpha h drops the tet.

@@ -18,6 +18,7 @@ void find_boundary_faces(TetMesh& mesh, std::span<const model::Flags> flags) {
             slivers.push_back(static_cast<index_t>(e));
             break;
         case TetStatus::too_large:
+        case TetStatus::contact_wedge:
             side[e] = air;
             break;
         case TetStatus::fixed_only:
@@ -87,6 +88,56 @@ void update_node_state(const TetMesh& mesh, model::ParticleCloud& cloud) {
     for (index_t i = 0; i < cloud.size(); ++i)
         if (!model::is_fixed(flags[i]) && !model::has(flags[i], model::NodeFlag::active))
             flags[i] |= model::NodeFlag::isolated;
+}
+
+index_t drop_contact_wedges(TetMesh& mesh, std::span<const Vec3> x,
+                            std::span<const model::Flags> flags, real air_gap) {
+    // Outward normal of the free surface at its moving nodes: the area-weighted sum over the
+    // free-surface faces of moving nodes only around them (the faces that touch a wall node
+    // are those of the wedges themselves and lean away from the wall); all free-surface faces
+    // where a node has none of those. Unnormalised: only the direction is used.
+    std::vector<Vec3> normal(x.size(), Vec3::Zero()), fallback(x.size(), Vec3::Zero());
+    for (std::size_t k = 0; k < mesh.boundary_faces.size(); ++k) {
+        if (!mesh.free_surface_face[k]) continue;
+        const Tri& f = mesh.boundary_faces[k];
+        const Vec3 n = (x[f[1]] - x[f[0]]).cross(x[f[2]] - x[f[0]]);
+        const bool moving_only = !model::is_fixed(flags[f[0]]) && !model::is_fixed(flags[f[1]]) &&
+                                 !model::is_fixed(flags[f[2]]);
+        for (index_t v : f)
+            if (!model::is_fixed(flags[v])) (moving_only ? normal : fallback)[v] += n;
+    }
+    for (std::size_t v = 0; v < x.size(); ++v)
+        if (normal[v].squaredNorm() == 0) normal[v] = fallback[v];
+    const auto in_air = [&](index_t fixed, index_t surface) {
+        const real len = normal[surface].norm();
+        return len > 0 && (x[fixed] - x[surface]).dot(normal[surface]) > air_gap * len;
+    };
+    std::size_t kept = 0;
+    index_t dropped = 0;
+    for (index_t e : mesh.kept) {
+        const Tet& t = mesh.tets[e];
+        bool has_fixed = false, surface_only = true;
+        for (index_t v : t) {
+            if (model::is_fixed(flags[v]))
+                has_fixed = true;
+            else
+                surface_only = surface_only && model::has(flags[v], model::NodeFlag::free_surface);
+        }
+        bool wedge = false;
+        if (has_fixed && surface_only)
+            for (index_t w : t)
+                if (model::is_fixed(flags[w]))
+                    for (index_t b : t)
+                        wedge = wedge || (!model::is_fixed(flags[b]) && in_air(w, b));
+        if (wedge) {
+            mesh.status[e] = TetStatus::contact_wedge;
+            ++dropped;
+        } else {
+            mesh.kept[kept++] = e;
+        }
+    }
+    mesh.kept.resize(kept);
+    return dropped;
 }
 
 std::vector<real> kept_volume_by_material(const TetMesh& mesh, const model::ParticleCloud& cloud,

@@ -24,6 +24,17 @@ void find_boundary_faces(TetMesh& mesh, std::span<const model::Flags> flags);
 /// each kept tet around it.
 void update_node_state(const TetMesh& mesh, model::ParticleCloud& cloud);
 
+/// Drops the contact-line wedges. Where the fluid meets a wall, the alpha shape bridges the gap
+/// between the surface nodes and the dry wall nodes above the fluid with tets that lie in the
+/// air: no pressure holds their mass up (their moving nodes have p = 0) and they add volume. A
+/// wedge is a kept tet whose moving nodes are all on the free surface and which has a wall or
+/// basal node more than `air_gap` on the air side of one of them, along the outward normal of
+/// the free surface there. Tets of a thin film on the floor stay (the floor is on the fluid
+/// side of the film), and so do the tets at the contact line itself. Dropped tets face the
+/// air: call find_boundary_faces and update_node_state afterwards. Returns the number dropped.
+index_t drop_contact_wedges(TetMesh& mesh, std::span<const Vec3> x,
+                            std::span<const model::Flags> flags, real air_gap);
+
 /// Volume of the kept tets, split by the material of their moving nodes (a tet of mixed
 /// materials shares its volume equally among its moving nodes). Indexed by material id.
 [[nodiscard]] std::vector<real>

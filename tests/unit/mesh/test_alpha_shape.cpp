@@ -255,3 +255,78 @@ TEST(AlphaShape, SliversBetweenWaterAndWallsMakeNoFreeSurface) {
     EXPECT_EQ(below, 0);
     EXPECT_EQ(surface, 9 * 9); // every water node of the top layer (the rim is wall nodes)
 }
+
+namespace {
+/// Water on a jittered lattice in a tank whose walls rise above it, meshed.
+struct TankFixture {
+    real h = 0.01, W = 0.1, H = 0.1;
+    fmo::CaseSpec spec;
+    fmo::ParticleCloud cloud;
+    explicit TankFixture(bool drop_wedges) {
+        spec.numerics.spacing = h;
+        spec.materials.add({.name = "water"});
+        fmo::Wall tank;
+        tank.geometry = fmo::BoxWall{fmo::Box{Vec3::Zero(), Vec3(W, W, 1.5 * H)}, true};
+        spec.walls.push_back(tank);
+        spec.blocks.push_back(
+            ft::box_block(Vec3::Zero(), Vec3(W, W, H), fmo::Lattice::jittered));
+        cloud = fmo::seed_particles(spec);
+        auto params = ft::mesher_params(h);
+        params.alpha_shape.drop_contact_wedges = drop_wedges;
+        fm::Mesher mesher(params);
+        volume = fm::kept_volume(mesher.remesh(cloud, fmo::case_solids(spec)), cloud.position());
+        const auto& m = mesher.mesh();
+        for (index_t e : m.kept)
+            for (index_t v : m.tets[e])
+                if (cloud.is_fixed(v)) highest_wall_node = std::max(highest_wall_node,
+                                                                    cloud.position()[v].z());
+    }
+    real volume = 0;
+    real highest_wall_node = 0;
+};
+} // namespace
+
+TEST(AlphaShape, ContactLineWedgesAboveTheWaterAreDropped) {
+    // Without the wedge filter the alpha shape joins the surface nodes to the dry wall nodes one
+    // spacing above the water; with it no kept tet reaches above the contact line (the jitter
+    // lifts surface nodes by at most 0.1 h) and the mesh holds the water's volume: the surface
+    // and the side layers lie within the jitter (0.1 h) of the block's faces, so the volume is
+    // W^2 H within a layer 0.2 h deep (measured: -1.5 %, i.e. 0.15 h).
+    const TankFixture with(true), without(false);
+    EXPECT_GT(without.highest_wall_node, with.H + 0.5 * with.h);
+    EXPECT_LT(with.highest_wall_node, with.H + 0.5 * with.h);
+    const real expected = with.W * with.W * with.H;
+    EXPECT_NEAR(with.volume, expected, with.W * with.W * 0.2 * with.h);
+    EXPECT_GT(without.volume, with.volume);
+    // The wall nodes at the contact line face the air: p = 0 there.
+    for (index_t i = 0; i < with.cloud.size(); ++i) {
+        const Vec3& p = with.cloud.position()[i];
+        if (with.cloud.has(i, fmo::NodeFlag::wall) &&
+            with.cloud.has(i, fmo::NodeFlag::active) && std::abs(p.z() - with.H) < 1e-9) {
+            EXPECT_TRUE(with.cloud.has(i, fmo::NodeFlag::free_surface)) << p.transpose();
+        }
+    }
+}
+
+TEST(AlphaShape, ThinFilmOnTheFloorIsNotTakenForAWedge) {
+    // One layer of nodes above a floor of wall nodes: every moving node is on the free surface,
+    // but the floor lies on the fluid side of it, so the film keeps its tets.
+    const real h = 0.01;
+    fmo::CaseSpec spec;
+    spec.numerics.spacing = h;
+    spec.materials.add({.name = "water"});
+    fmo::Wall floor;
+    floor.geometry = fmo::PlaneWall{Vec3::Zero(), Vec3(0, 0, 1), {-0.005, -0.005}, {0.105, 0.105}};
+    spec.walls.push_back(floor);
+    spec.blocks.push_back(ft::box_block(Vec3(0, 0, 0.5 * h), Vec3(0.1, 0.1, 1.4 * h)));
+    auto cloud = fmo::seed_particles(spec);
+    fm::Mesher mesher(ft::mesher_params(h));
+    mesher.remesh(cloud, fmo::case_solids(spec));
+    EXPECT_EQ(cloud.count(fmo::NodeFlag::isolated), 0);
+    index_t wedges = 0;
+    for (auto s : mesher.mesh().status) wedges += s == fm::TetStatus::contact_wedge ? 1 : 0;
+    // Only at the film's rim, where the floor extends beyond it, may wedges go.
+    index_t film = 0;
+    for (index_t i = 0; i < cloud.size(); ++i) film += cloud.is_fixed(i) ? 0 : 1;
+    EXPECT_LT(wedges, film);
+}
