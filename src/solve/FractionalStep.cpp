@@ -30,6 +30,50 @@ FractionalStep::FractionalStep(FractionalStepParams params, const model::Materia
       solids_(std::move(walls), 0.0), momentum_solver_(make_linear_solver(params_.solver)),
       pressure_solver_(make_linear_solver(params_.solver)) {}
 
+SolveReport FractionalStep::initial_pressure(model::ParticleCloud& cloud,
+                                            const mesh::TetMesh& mesh) {
+    dofs_ = fem::DofMap(mesh, cloud.size());
+    pattern_.build(mesh, dofs_);
+    const index_t n = dofs_.size();
+    const auto x = cloud.position();
+    const auto mat = cloud.material();
+    std::vector<fem::TetGeometry> geometry(static_cast<std::size_t>(mesh.kept_count()));
+    std::vector<real> rho(geometry.size());
+    for (index_t k = 0; k < mesh.kept_count(); ++k) {
+        const auto& t = mesh.kept_tet(k);
+        geometry[k] = fem::tet_geometry(x[t[0]], x[t[1]], x[t[2]], x[t[3]]);
+        real r = 0;
+        int moving = 0;
+        for (index_t v : t)
+            if (!cloud.is_fixed(v)) {
+                r += materials_[mat[v]].density;
+                ++moving;
+            }
+        rho[k] = r / moving;
+    }
+    pattern_.assemble_matrix(
+        matrix_, [&](index_t k) -> fem::Mat4 { return fem::laplacian(geometry[k]) / rho[k]; },
+        mat_buffer_);
+    std::vector<real> rhs(static_cast<std::size_t>(n)), p(rhs.size(), 0.0);
+    pattern_.assemble_vector(
+        rhs,
+        [&](index_t k) -> fem::Vec4 {
+            return fem::Vec4(fem::measure(geometry[k]) * (geometry[k].grad * params_.gravity));
+        },
+        vec_buffer_);
+    std::vector<char> surface(rhs.size());
+    for (index_t eq = 0; eq < n; ++eq)
+        surface[eq] = cloud.has(dofs_.node(eq), model::NodeFlag::free_surface);
+    fem::apply_dirichlet(matrix_, rhs, surface, p);
+    pressure_solver_->setup(matrix_);
+    const auto r = pressure_solver_->solve(rhs, p, params_.pressure);
+    if (!r.converged)
+        throw RuntimeFailure("initial pressure solve did not converge: " +
+                             std::to_string(r.iterations) + " iterations");
+    for (index_t eq = 0; eq < n; ++eq) cloud.pressure()[dofs_.node(eq)] = p[eq];
+    return r;
+}
+
 StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetMesh& mesh) {
     StepReport report;
     Stopwatch clock;
@@ -85,7 +129,10 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
         return u;
     };
     Field rhs(p.size()), scratch(p.size());
-    std::array<Field, 3> coupling;
+    std::array<Field, 3> coupling, projection;
+    for (auto& c : projection) c.resize(p.size());
+    std::vector<real> tau(rho.size(), 0.0);
+    std::vector<Vec3> grad_p_old(rho.size(), Vec3::Zero());
 
     // (D^T q)_(b,i) = integral q dN_b/dx_i = |V|/4 dN_b/dx_i sum_a q_a: the pressure force.
     const auto pressure_force = [&](const Field& q, int i, Field& out) {
@@ -134,6 +181,41 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                     ++moving;
                 }
             mu[k] = m / moving;
+        }
+        // Pressure stabilisation (incremental form): per element tau and grad p^n, per node the
+        // projection pi of grad p^n (volume-weighted mean of the element gradients).
+        const bool stabilised = params_.incremental && params_.stabilisation > 0;
+        if (stabilised) {
+            for (index_t k = 0; k < ntets; ++k) {
+                const auto& eqs = pattern_.tet_equations(k);
+                const real vol = fem::measure(geometry[k]);
+                const real he = std::cbrt(6.0 * std::sqrt(2.0) * vol);
+                Vec3 vbar = Vec3::Zero();
+                fem::Vec4 pe;
+                for (int a = 0; a < 4; ++a) {
+                    for (int i = 0; i < 3; ++i) vbar[i] += 0.25 * v_iter[i][eqs[a]];
+                    pe[a] = p_old[eqs[a]];
+                }
+                tau[k] = 1.0 / (params_.stabilisation * rho[k] / dt + 4.0 * mu[k] / (he * he) +
+                                2.0 * rho[k] * vbar.norm() / he);
+                grad_p_old[k] = geometry[k].grad.transpose() * pe;
+            }
+            pattern_.assemble_vector(
+                scratch,
+                [&](index_t k) -> fem::Vec4 {
+                    return fem::Vec4::Constant(0.25 * fem::measure(geometry[k]));
+                },
+                vec_buffer_);
+            for (int i = 0; i < 3; ++i) {
+                pattern_.assemble_vector(
+                    projection[i],
+                    [&](index_t k) -> fem::Vec4 {
+                        return fem::Vec4::Constant(0.25 * fem::measure(geometry[k]) *
+                                                   grad_p_old[k][i]);
+                    },
+                    vec_buffer_);
+                for (index_t eq = 0; eq < n; ++eq) projection[i][eq] /= scratch[eq];
+            }
         }
         pattern_.assemble_vector(
             mass,
@@ -188,16 +270,31 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
             report.solve_seconds += clock.seconds();
         }
 
-        // Pressure: L_rho p = -D v~ / dt, p = 0 on the free surface.
+        // Pressure: (1/rho + tau/dt) L dp = -D v~ / dt - (tau/dt) (L p^n - D_w pi), p = 0 on
+        // the free surface. The tau term is the stabilisation of the incremental form: it
+        // vanishes for a pressure whose gradient is continuous (a linear one, hydrostatic
+        // included), so it does not disturb the state it is meant to keep.
         clock.restart();
         pattern_.assemble_matrix(
-            matrix_, [&](index_t k) -> fem::Mat4 { return fem::laplacian(geometry[k]) / rho[k]; },
+            matrix_,
+            [&](index_t k) -> fem::Mat4 {
+                return fem::laplacian(geometry[k]) * (1.0 / rho[k] + tau[k] / dt);
+            },
             mat_buffer_);
         pattern_.assemble_vector(
             rhs,
             [&](index_t k) -> fem::Vec4 {
                 const fem::Vec4 div = fem::divergence(geometry[k]) * tet_velocity(k, v_pred);
-                return fem::Vec4(-div / dt);
+                fem::Vec4 r = -div / dt;
+                if (stabilised) {
+                    const auto& eqs = pattern_.tet_equations(k);
+                    Vec3 pi = Vec3::Zero();
+                    for (int a = 0; a < 4; ++a)
+                        for (int i = 0; i < 3; ++i) pi[i] += 0.25 * projection[i][eqs[a]];
+                    r -= (tau[k] / dt * fem::measure(geometry[k])) *
+                         (geometry[k].grad * (grad_p_old[k] - pi));
+                }
+                return r;
             },
             vec_buffer_);
         // p = 0 on the free surface: the increment takes a node that was inside at the last

@@ -32,7 +32,13 @@ struct FractionalStepParams {
     real picard_tol = 1e-2;
     std::string solver = "cg_jacobi";
     real regularisation = 1000; ///< N of the Bingham and frictional laws, s
-    bool incremental = false;   ///< predictor with p^n, solve for the increment (not the seed's)
+    /// Predictor with p^n and a solve for the increment, stabilised by the projection term
+    /// below. false: the seed's non-incremental form (no pressure in the predictor).
+    bool incremental = true;
+    /// Pressure stabilisation of the incremental form, tau (L p - D_w pi) with pi the nodal
+    /// projection of grad p^n and tau = (c rho / dt + 4 mu / h^2 + 2 rho |v| / h)^-1; this
+    /// is c (1 = the usual dynamic weighting, 0 = no stabilisation).
+    real stabilisation = 1.0;
     SolveControls momentum{1e-8, 5000};
     SolveControls pressure{1e-8, 5000};
 };
@@ -57,6 +63,13 @@ public:
     /// positions): new velocities and pressures of the active nodes, moving nodes moved by
     /// v dt, isolated nodes in free flight under gravity.
     StepReport advance(model::ParticleCloud& cloud, const mesh::TetMesh& mesh);
+
+    /// Sets the pressure of the active nodes to the one that holds the fluid at rest against
+    /// gravity on `mesh`: L_rho p = integral grad N . g (the weak form, whose boundary term on
+    /// the walls carries the wall's reaction), p = 0 on the free surface. Hydrostatic in a
+    /// tank, the pressure of the first instant in a collapsing column. Call it once before
+    /// the first step: the incremental scheme starts from it.
+    SolveReport initial_pressure(model::ParticleCloud& cloud, const mesh::TetMesh& mesh);
 
 private:
     FractionalStepParams params_;
