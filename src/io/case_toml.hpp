@@ -3,9 +3,10 @@
 // Unknown keys, wrong types, non-finite numbers and out-of-range values are errors; a key left
 // out keeps the default declared in model/CaseSpec.hpp. Every error is one InputError line
 // "FILE: KEY: problem (expected ...)", with keys written as paths: `numerics.spacing`,
-// `material[2].density`, `wall[1].plane.normal`. Entries of [[material]], [[block]] and
-// [[wall]] are numbered from 1 as they appear in the file, and so are vector components
-// (`gravity[3]` is gz). A TOML syntax error reads "FILE:LINE:COLUMN: invalid TOML: ...".
+// `material[2].density`, `wall[1].plane.normal`. Entries of [[material]], [[block]], [[wall]]
+// and [[probe]] are numbered from 1 as they appear in the file, and so are vector components
+// (`gravity[3]` is gz) and a force probe's `wall`; CaseSpec holds 0-based indices. A TOML syntax
+// error reads "FILE:LINE:COLUMN: invalid TOML: ...".
 #include <filesystem>
 #include <string_view>
 

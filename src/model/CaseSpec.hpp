@@ -9,6 +9,7 @@
 
 #include "core/types.hpp"
 #include "model/Material.hpp"
+#include "model/ProbeSpec.hpp"
 #include "model/Wall.hpp"
 #include "model/shapes.hpp"
 
@@ -74,6 +75,7 @@ struct CaseSpec {
     MaterialTable materials;
     std::vector<Block> blocks;
     std::vector<Wall> walls;
+    std::vector<ProbeSpec> probes; ///< in the order of the file (and of probes.csv)
 };
 
 } // namespace frana::model

@@ -144,6 +144,39 @@ slip = true
 plane = {point = [0, 0, -0.5], normal = [0, 0, 3]}
 extent = [[-1, -2], [1.5, 2.5]]
 velocity = [0.1, 0, 0]
+
+[[probe]]
+name = "front"
+kind = "front"
+material = "water"
+axis = "-y"
+
+[[probe]]
+name = "g1"
+kind = "gauge"
+material = "water"
+point = [0.3, 0.05]
+radius = 0.02
+
+[[probe]]
+name = "F"
+kind = "force"
+wall = 2
+
+[[probe]]
+name = "V"
+kind = "volume"
+material = "mud"
+
+[[probe]]
+name = "E"
+kind = "kinetic"
+material = "sand"
+
+[[probe]]
+name = "c"
+kind = "centroid"
+material = "sand"
 )toml";
 
 } // namespace
@@ -245,6 +278,32 @@ TEST(CaseToml, FullCaseRoundTripsEveryField) {
     EXPECT_EQ(plane.hi[1], 2.5);
     EXPECT_FALSE(s.walls[1].slip);
     EXPECT_EQ(s.walls[1].velocity, frana::Vec3(0.1, 0, 0));
+
+    ASSERT_EQ(s.probes.size(), 6u);
+    const fm::ProbeSpec& front = s.probes[0];
+    EXPECT_EQ(front.name, "front");
+    EXPECT_EQ(front.kind, fm::ProbeKind::front);
+    EXPECT_EQ(front.material, 0);
+    EXPECT_EQ(front.axis, 1);
+    EXPECT_TRUE(front.minimum);
+    const fm::ProbeSpec& gauge = s.probes[1];
+    EXPECT_EQ(gauge.name, "g1");
+    EXPECT_EQ(gauge.kind, fm::ProbeKind::gauge);
+    EXPECT_EQ(gauge.material, 0);
+    EXPECT_EQ(gauge.point[0], 0.3);
+    EXPECT_EQ(gauge.point[1], 0.05);
+    EXPECT_EQ(gauge.radius, 0.02);
+    const fm::ProbeSpec& force = s.probes[2];
+    EXPECT_EQ(force.name, "F");
+    EXPECT_EQ(force.kind, fm::ProbeKind::force);
+    EXPECT_EQ(force.wall, 1); // 0-based inside the code
+    EXPECT_EQ(force.material, frana::invalid_index);
+    EXPECT_EQ(s.probes[3].kind, fm::ProbeKind::volume);
+    EXPECT_EQ(s.probes[3].material, 2);
+    EXPECT_EQ(s.probes[4].kind, fm::ProbeKind::kinetic);
+    EXPECT_EQ(s.probes[4].material, 1);
+    EXPECT_EQ(s.probes[5].kind, fm::ProbeKind::centroid);
+    EXPECT_EQ(s.probes[5].material, 1);
 }
 
 TEST(CaseToml, OmittedKeysKeepTheDefaults) {
@@ -658,10 +717,150 @@ TEST(CaseToml, UnsupportedSectionsAreNamed) {
     p.tail = "[[basal]]\nslip = []\n";
     EXPECT_EQ(error_of(p),
               case_file.string() + ": basal: [[basal]] is not supported by this version of frana");
-    p.tail = "[[probe]]\nname = \"front\"\n";
-    EXPECT_EQ(error_of(p),
-              case_file.string() + ": probe: [[probe]] is not supported by this version of frana");
     p.tail = "[gis]\ndem = \"dem.tif\"\n";
     EXPECT_EQ(error_of(p),
               case_file.string() + ": gis: [gis] is not supported by this version of frana");
+}
+
+namespace {
+/// Parts with two walls, a second material, and `probes` as the [[probe]] entries.
+Parts with_probes(const std::string& probes) {
+    Parts p;
+    p.materials += "[[material]]\nname = \"sand\"\nmodel = \"frictional\"\ndensity = 1400\n"
+                   "viscosity = 1\nfriction_angle = 30\n";
+    p.walls = "[[wall]]\nbox = [[0, 0, 0], [1, 1, 1]]\n"
+              "[[wall]]\nplane = {point = [0, 0, 0], normal = [0, 0, 1]}\n"
+              "extent = [[0, 0], [1, 1]]\n";
+    p.tail = probes;
+    return p;
+}
+} // namespace
+
+TEST(CaseToml, ProbeDefaults) {
+    const fm::CaseSpec s = parse(with_probes("[[probe]]\nname = \"x_front\"\nkind = \"front\"\n"
+                                             "material = \"sand\"\n"
+                                             "[[probe]]\nname = \"g\"\nkind = \"gauge\"\n"
+                                             "material = \"water\"\npoint = [0.5, 0.5]\n"));
+    ASSERT_EQ(s.probes.size(), 2u);
+    EXPECT_EQ(s.probes[0].material, 1);
+    EXPECT_EQ(s.probes[0].axis, 0);
+    EXPECT_FALSE(s.probes[0].minimum);
+    EXPECT_EQ(s.probes[1].radius, 2 * s.numerics.spacing);
+    EXPECT_TRUE(parse(Parts{}).probes.empty());
+}
+
+TEST(CaseToml, EveryFrontAxisIsRead) {
+    const char* const axes[] = {"x", "y", "z", "-x", "-y", "-z"};
+    for (int k = 0; k < 6; ++k) {
+        SCOPED_TRACE(axes[k]);
+        const fm::CaseSpec s =
+            parse(with_probes(std::string("[[probe]]\nname = \"f\"\nkind = \"front\"\n"
+                                          "material = \"water\"\naxis = \"") +
+                              axes[k] + "\"\n"));
+        EXPECT_EQ(s.probes[0].axis, k % 3);
+        EXPECT_EQ(s.probes[0].minimum, k >= 3);
+    }
+}
+
+TEST(CaseToml, BadProbesNameTheKey) {
+    struct Bad {
+        const char* probes;
+        const char* key;
+        const char* says;
+    };
+    const Bad cases[] = {
+        {"name = \"a\"\nkind = \"front\"\nmaterial = \"water\"\ncolour = 1\n", "probe[1].colour",
+         "unknown key (expected one of name, kind, material, axis, point, radius, wall)"},
+        {"kind = \"front\"\nmaterial = \"water\"\n", "probe[1].name", "missing required key"},
+        {"name = \"\"\nkind = \"front\"\nmaterial = \"water\"\n", "probe[1].name", "is empty"},
+        {"name = \"a,b\"\nkind = \"front\"\nmaterial = \"water\"\n", "probe[1].name",
+         "\"a,b\" cannot be a probes.csv column (expected a name without commas, quotes or "
+         "whitespace)"},
+        {"name = \"my front\"\nkind = \"front\"\nmaterial = \"water\"\n", "probe[1].name",
+         "cannot be a probes.csv column"},
+        {"name = \"a\\\"b\"\nkind = \"front\"\nmaterial = \"water\"\n", "probe[1].name",
+         "cannot be a probes.csv column"},
+        {"name = \"a\\tb\"\nkind = \"front\"\nmaterial = \"water\"\n", "probe[1].name",
+         "cannot be a probes.csv column"},
+        {"name = \"time\"\nkind = \"volume\"\nmaterial = \"water\"\n", "probe[1].name",
+         "\"time\" is the first column of probes.csv"},
+        {"name = \"a\"\nmaterial = \"water\"\n", "probe[1].kind",
+         "missing required key (expected one of front, gauge, force, volume, kinetic, "
+         "centroid)"},
+        {"name = \"a\"\nkind = \"speed\"\nmaterial = \"water\"\n", "probe[1].kind",
+         "unknown value \"speed\""},
+        {"name = \"a\"\nkind = \"front\"\n", "probe[1].material",
+         "missing required key (expected one of the declared materials: water, sand)"},
+        {"name = \"a\"\nkind = \"kinetic\"\nmaterial = \"mud\"\n", "probe[1].material",
+         "unknown material \"mud\" (expected one of the declared materials: water, sand)"},
+        {"name = \"a\"\nkind = \"force\"\nwall = 1\nmaterial = \"water\"\n", "probe[1].material",
+         "does not apply to a force probe (expected material only with kind = front, gauge, "
+         "volume, kinetic, centroid)"},
+        {"name = \"a\"\nkind = \"gauge\"\nmaterial = \"water\"\npoint = [0, 0]\naxis = \"x\"\n",
+         "probe[1].axis", "does not apply to a gauge probe (expected axis only with kind = front)"},
+        {"name = \"a\"\nkind = \"front\"\nmaterial = \"water\"\npoint = [0, 0]\n", "probe[1].point",
+         "does not apply to a front probe"},
+        {"name = \"a\"\nkind = \"volume\"\nmaterial = \"water\"\nradius = 0.1\n", "probe[1].radius",
+         "does not apply to a volume probe"},
+        {"name = \"a\"\nkind = \"centroid\"\nmaterial = \"water\"\nwall = 1\n", "probe[1].wall",
+         "does not apply to a centroid probe"},
+        {"name = \"a\"\nkind = \"front\"\nmaterial = \"water\"\naxis = \"w\"\n", "probe[1].axis",
+         "unknown value \"w\" (expected one of x, y, z, -x, -y, -z)"},
+        {"name = \"a\"\nkind = \"front\"\nmaterial = \"water\"\naxis = 1\n", "probe[1].axis",
+         "is an integer"},
+        {"name = \"a\"\nkind = \"gauge\"\nmaterial = \"water\"\n", "probe[1].point",
+         "missing required key (expected an array [x, y] of 2 numbers)"},
+        {"name = \"a\"\nkind = \"gauge\"\nmaterial = \"water\"\npoint = [0, 0, 0]\n",
+         "probe[1].point", "has 3 elements"},
+        {"name = \"a\"\nkind = \"gauge\"\nmaterial = \"water\"\npoint = [0, nan]\n",
+         "probe[1].point[2]", "not finite"},
+        {"name = \"a\"\nkind = \"gauge\"\nmaterial = \"water\"\npoint = [0, 0]\nradius = 0\n",
+         "probe[1].radius", "0 is out of range (expected a number > 0)"},
+        {"name = \"a\"\nkind = \"force\"\n", "probe[1].wall", "missing required key"},
+        {"name = \"a\"\nkind = \"force\"\nwall = 0\n", "probe[1].wall",
+         "0 is out of range (expected an integer in [1, 2])"},
+        {"name = \"a\"\nkind = \"force\"\nwall = 3\n", "probe[1].wall", "3 is too large"},
+        {"name = \"a\"\nkind = \"force\"\nwall = 1.0\n", "probe[1].wall", "is a float"},
+    };
+    for (const Bad& bad : cases) {
+        SCOPED_TRACE(bad.probes);
+        const std::string message = error_of(with_probes(std::string("[[probe]]\n") + bad.probes));
+        expect_error_at(message, bad.key);
+        EXPECT_THAT(message, HasSubstr(bad.says));
+    }
+}
+
+TEST(CaseToml, ProbeNamesAndColumnsAreUnique) {
+    const std::string front = "kind = \"front\"\nmaterial = \"water\"\n";
+    std::string message = error_of(
+        with_probes("[[probe]]\nname = \"a\"\n" + front + "[[probe]]\nname = \"a\"\n" + front));
+    expect_error_at(message, "probe[2].name");
+    EXPECT_THAT(message, HasSubstr("probe \"a\" is declared twice (first as probe[1])"));
+    // The first column of a force probe "F" is F.x: no other probe may be called that.
+    message = error_of(with_probes("[[probe]]\nname = \"F\"\nkind = \"force\"\nwall = 1\n"
+                                   "[[probe]]\nname = \"F.x\"\n" +
+                                   front));
+    expect_error_at(message, "probe[2].name");
+    EXPECT_THAT(message, HasSubstr("column \"F.x\" is also a column of probe[1] \"F\""));
+    message = error_of(with_probes("[[probe]]\nname = \"c.z\"\n" + front +
+                                   "[[probe]]\nname = \"c\"\nkind = \"centroid\"\n"
+                                   "material = \"water\"\n"));
+    expect_error_at(message, "probe[2].name");
+    // A name with a dot that clashes with no column is fine.
+    const fm::CaseSpec s = parse(with_probes("[[probe]]\nname = \"F.x\"\n" + front +
+                                             "[[probe]]\nname = \"G\"\nkind = \"centroid\"\n"
+                                             "material = \"water\"\n"));
+    EXPECT_EQ(s.probes.size(), 2u);
+}
+
+TEST(CaseToml, ForceProbeNeedsADeclaredWall) {
+    Parts p;
+    p.tail = "[[probe]]\nname = \"F\"\nkind = \"force\"\nwall = 1\n";
+    EXPECT_EQ(error_of(p), case_file.string() +
+                               ": probe[1].wall: the case declares no [[wall]] (expected the "
+                               "1-based index of a [[wall]])");
+    p.tail.clear();
+    p.top = "probe = 3\n";
+    EXPECT_EQ(error_of(p), case_file.string() +
+                               ": probe: is an integer (expected an array of tables [[probe]])");
 }
