@@ -1,6 +1,7 @@
 #include "app/commands.hpp"
 
 #include <cstdio>
+#include <unistd.h>
 #include <fstream>
 #include <iterator>
 
@@ -14,6 +15,7 @@
 #include "io/state_h5.hpp"
 #include "io/vtk_output.hpp"
 #include "mesh/boundary.hpp"
+#include "sim/Simulation.hpp"
 
 namespace frana::app {
 
@@ -156,6 +158,34 @@ int prepare(const std::filesystem::path& case_file, const std::filesystem::path&
 
     fmt::print("prepared {}: {} nodes, {} kept tets -> {}\n", spec.info.name, s.cloud.size(),
                m.kept_count(), (out / "initial.vtu").string());
+    return 0;
+}
+
+int run(const std::filesystem::path& case_file, const std::filesystem::path& out,
+        const CommonOptions& options, const RunCommandOptions& run_options) {
+    const ThreadLimit limit(options.threads);
+    InitialState s = build_initial_state(case_file, limit.threads());
+    sim::RunOptions ro;
+    ro.out = out;
+    ro.threads = limit.threads();
+    ro.end_time = run_options.end_time;
+    ro.progress = !run_options.quiet;
+    ro.progress_terminal = isatty(fileno(stderr)) != 0;
+    sim::Simulation simulation(std::move(s.spec), std::move(s.cloud), std::move(s.solids),
+                               std::move(s.mesher), ro);
+    const sim::RunSummary r = simulation.run();
+    const auto& spec = simulation.spec();
+    fmt::print("{}: {} steps to t = {:.6g} s in {:.1f} s, {:.2f} us per node-step ({} threads)\n",
+               spec.info.name, r.steps, r.end_time, r.wall_seconds, r.us_per_node_step(),
+               limit.threads());
+    for (index_t k = 0; k < spec.materials.size(); ++k) {
+        const real v0 = r.volume_start[static_cast<std::size_t>(k)];
+        const real v1 = r.volume_end[static_cast<std::size_t>(k)];
+        fmt::print("  {:<12} volume {:.6g} -> {:.6g} m3 ({:+.3f} %)\n", spec.materials[k].name, v0,
+                   v1, v0 > 0 ? 100 * (v1 / v0 - 1) : 0.0);
+    }
+    for (const auto& w : r.warnings) fmt::print("  warning: {}\n", w);
+    fmt::print("  outputs in {}\n", out.string());
     return 0;
 }
 

@@ -2,6 +2,7 @@
 // The subcommands of the frana executable. Each returns the process exit code; input errors
 // are thrown as InputError and reported by main as one line.
 #include <filesystem>
+#include <optional>
 
 namespace frana::app {
 
@@ -16,5 +17,15 @@ int info(const std::filesystem::path& case_file, const CommonOptions& options);
 /// OUT/initial.vtu and OUT/prepare.json.
 int prepare(const std::filesystem::path& case_file, const std::filesystem::path& out,
             const CommonOptions& options);
+
+struct RunCommandOptions {
+    std::optional<double> end_time; ///< overrides time.end
+    bool quiet = false;             ///< no progress lines
+};
+
+/// `frana run CASE.toml -o OUT [--end-time T]`: prepares the case and runs it, writing
+/// results.pvd, vtk/, probes.csv, steps.csv and summary.json (DESIGN.md section 7) to OUT.
+int run(const std::filesystem::path& case_file, const std::filesystem::path& out,
+        const CommonOptions& options, const RunCommandOptions& run_options);
 
 } // namespace frana::app

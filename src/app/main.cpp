@@ -45,6 +45,16 @@ int main(int argc, char** argv) {
     prepare->add_option("--threads", common.threads, "worker threads (0 = all cores)")
         ->check(CLI::NonNegativeNumber);
 
+    frana::app::RunCommandOptions run_options;
+    auto* run = cli.add_subcommand("run", "run a case to its end time");
+    run->add_option("case", case_file, "the case file (TOML)")->required();
+    run->add_option("-o,--out", out_dir, "output folder")->required();
+    run->add_option("--threads", common.threads, "worker threads (0 = all cores)")
+        ->check(CLI::NonNegativeNumber);
+    run->add_option("--end-time", run_options.end_time, "stop at this time instead of time.end (s)")
+        ->check(CLI::PositiveNumber);
+    run->add_flag("--quiet", run_options.quiet, "no progress lines");
+
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -61,6 +71,7 @@ int main(int argc, char** argv) {
         }
         if (info->parsed()) return frana::app::info(case_file, common);
         if (prepare->parsed()) return frana::app::prepare(case_file, out_dir, common);
+        if (run->parsed()) return frana::app::run(case_file, out_dir, common, run_options);
         std::fputs(cli.help().c_str(), stdout);
         return ok;
     } catch (const frana::InputError& e) {

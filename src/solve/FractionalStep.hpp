@@ -64,6 +64,10 @@ public:
     /// v dt, isolated nodes in free flight under gravity.
     StepReport advance(model::ParticleCloud& cloud, const mesh::TetMesh& mesh);
 
+    /// The time step of the next advance() (adaptive stepping changes it between steps).
+    void set_time_step(real dt) { params_.dt = dt; }
+    [[nodiscard]] real time_step() const { return params_.dt; }
+
     /// Sets the pressure of the active nodes to the one that holds the fluid at rest against
     /// gravity on `mesh`: L_rho p = integral grad N . g (the weak form, whose boundary term on
     /// the walls carries the wall's reaction), p = 0 on the free surface. Hydrostatic in a

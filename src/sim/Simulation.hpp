@@ -1,0 +1,86 @@
+#pragma once
+// The driver of `frana run` (DESIGN.md section 3): per step remesh, solve and move, record
+// (probes, output), add and remove particles; with the time-step control, the divergence
+// watch and the bookkeeping that ends in OUT/summary.json (DESIGN.md section 7).
+//
+// Files written to the output folder:
+//   results.pvd, vtk/step_NNNNN.vtu   the state every output.every seconds (and at the end)
+//   probes.csv                        time and one row per step (probes.csv.part while running)
+//   steps.csv                         per step: dt, Picard iterations, linear iterations, nodes,
+//                                     volume per material, timings (steps.csv.part while running)
+//   summary.json                      written once at the end, also when the run diverged
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mesh/Mesher.hpp"
+#include "model/CaseSpec.hpp"
+#include "model/ParticleCloud.hpp"
+#include "model/Wall.hpp"
+#include "solve/FractionalStep.hpp"
+
+namespace frana::sim {
+
+struct RunOptions {
+    std::filesystem::path out;     ///< output folder (created)
+    int threads = 1;               ///< for the record; the caller sets the thread limit
+    std::optional<real> end_time;  ///< overrides time.end
+    bool progress = true;          ///< progress lines on stderr
+    bool progress_terminal = true; ///< one self-overwriting line with ETA (a terminal)
+};
+
+struct RunTimings {
+    double tessellation = 0; ///< remeshing: Delaunay, alpha shape, boundary
+    double assembly = 0;
+    double solve = 0;
+    double output = 0; ///< VTK, probes, CSV
+    double other = 0;  ///< the rest of the wall time (add/remove, bookkeeping)
+};
+
+struct RunSummary {
+    std::string status = "completed"; ///< "completed", "stopped" or "diverged"
+    real end_time = 0;                ///< time reached
+    index_t steps = 0;
+    index_t nodes_max = 0;          ///< most active nodes in a step
+    double node_steps = 0;          ///< sum over steps of the active nodes
+    double wall_seconds = 0;
+    RunTimings timings;
+    std::vector<real> volume_start; ///< kept mesh volume per material, m3
+    std::vector<real> volume_end;
+    std::vector<std::string> warnings;
+    std::string failure; ///< what went wrong when status is "diverged"
+
+    [[nodiscard]] double us_per_node_step() const {
+        return node_steps > 0 ? 1e6 * wall_seconds / node_steps : 0;
+    }
+};
+
+/// The scheme's parameters from the case: time step, gravity, Picard, regularisation, solver.
+[[nodiscard]] solve::FractionalStepParams fractional_step_params(const model::CaseSpec& spec);
+
+class Simulation {
+public:
+    /// Takes the prepared state (app/initial_state): the case, its particles and solids, and
+    /// the mesher. Throws InputError for settings the solver does not support.
+    Simulation(model::CaseSpec spec, model::ParticleCloud cloud, model::Solids solids,
+               mesh::Mesher mesher, RunOptions options);
+
+    /// Runs to the end time and writes the outputs. A diverged run (NaN, a velocity far beyond
+    /// what the case can produce, a linear solve that fails) stops at that step, keeps the
+    /// outputs written so far intact, writes summary.json with status "diverged" and throws
+    /// RuntimeFailure naming the step, the time and the worst node.
+    RunSummary run();
+
+    [[nodiscard]] const model::ParticleCloud& cloud() const { return cloud_; }
+    [[nodiscard]] const model::CaseSpec& spec() const { return spec_; }
+
+private:
+    model::CaseSpec spec_;
+    model::ParticleCloud cloud_;
+    model::Solids solids_;
+    mesh::Mesher mesher_;
+    RunOptions options_;
+};
+
+} // namespace frana::sim
