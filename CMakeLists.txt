@@ -49,8 +49,8 @@ target_include_directories(frana_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
 target_link_libraries(frana_lib
   PUBLIC Eigen3::Eigen fmt::fmt TBB::tbb TBB::tbbmalloc frana_warnings
   PRIVATE CGAL::CGAL CGAL::TBB_support tomlplusplus::tomlplusplus
-          nlohmann_json::nlohmann_json frana_hdf5 frana_suitesparse OpenMP::OpenMP_CXX
-          ${VTK_LIBRARIES})
+          nlohmann_json::nlohmann_json frana_hdf5 frana_suitesparse frana_hypre
+          OpenMP::OpenMP_CXX ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS frana_lib MODULES ${VTK_LIBRARIES})
 
 # --- GIS pre-processor -------------------------------------------------------------------------

@@ -39,6 +39,7 @@ nightly: build
 
 bench: build
 	$(BUILD)/bench/frana_bench_mesh
+	$(BUILD)/bench/frana_bench_solvers
 
 # Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer, in a Debug build of its own.
 asan: deps

@@ -1,3 +1,8 @@
 # Benchmarks print timings; nothing here is asserted (DESIGN.md section 9).
 add_executable(frana_bench_mesh bench_mesh.cpp)
 target_link_libraries(frana_bench_mesh PRIVATE frana_lib benchmark::benchmark)
+
+# Linear solver backends on the pressure and momentum systems of a 100k-node step; controls the
+# OpenMP (Eigen) and OpenBLAS (CHOLMOD) threads besides TBB's.
+add_executable(frana_bench_solvers bench_solvers.cpp)
+target_link_libraries(frana_bench_solvers PRIVATE frana_lib OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})

@@ -39,6 +39,19 @@ add_library(frana_suitesparse INTERFACE)
 target_include_directories(frana_suitesparse SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(frana_suitesparse INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
 
+# hypre (BoomerAMG, the "cg_amg" solver): Debian's build needs MPI and ships no CMake package.
+frana_require(MPI mpi-default-dev COMPONENTS C)
+find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre)
+find_library(HYPRE_LIBRARY HYPRE)
+if(NOT HYPRE_INCLUDE_DIR OR NOT HYPRE_LIBRARY)
+  message(FATAL_ERROR "Frana needs hypre: install the Debian package 'libhypre-dev'")
+endif()
+add_library(frana_hypre INTERFACE)
+target_include_directories(frana_hypre SYSTEM INTERFACE ${HYPRE_INCLUDE_DIR})
+target_link_libraries(frana_hypre INTERFACE ${HYPRE_LIBRARY} MPI::MPI_C)
+# The C API of MPI only: Open MPI's and MPICH's C++ bindings are deprecated and warn.
+target_compile_definitions(frana_hypre INTERFACE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+
 # HDF5's FindHDF5 gives variables; wrap them in a target.
 add_library(frana_hdf5 INTERFACE)
 target_include_directories(frana_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})

@@ -6,8 +6,9 @@ set -euo pipefail
 packages=(
   # toolchain
   g++ cmake ninja-build pkg-config make
-  # numerics: Eigen, SuiteSparse (CHOLMOD) on OpenBLAS, CGAL (+ GMP/MPFR) with TBB for parallel Delaunay
-  libeigen3-dev libsuitesparse-dev libopenblas0-pthread
+  # numerics: Eigen, SuiteSparse (CHOLMOD) on OpenBLAS, hypre (BoomerAMG, built with MPI),
+  # CGAL (+ GMP/MPFR) with TBB for parallel Delaunay
+  libeigen3-dev libsuitesparse-dev libopenblas0-pthread libhypre-dev mpi-default-dev
   libcgal-dev libgmp-dev libmpfr-dev libtbb-dev
   # GIS, state and meshes
   libgdal-dev libproj-dev libhdf5-dev libvtk9-dev zlib1g-dev

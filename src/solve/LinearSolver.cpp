@@ -6,6 +6,7 @@
 
 #include "core/Stopwatch.hpp"
 #include "core/error.hpp"
+#include "solve/HypreSolver.hpp"
 
 namespace frana::solve {
 
@@ -95,7 +96,7 @@ private:
 } // namespace
 
 std::vector<std::string> linear_solver_names() {
-    return {"cg_jacobi", "cg_ic", "cholmod"};
+    return {"cg_jacobi", "cg_ic", "cholmod", "cg_amg"};
 }
 
 std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name) {
@@ -106,6 +107,7 @@ std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name) {
             EigenCg<Eigen::IncompleteCholesky<real, Eigen::Lower, Eigen::AMDOrdering<index_t>>>>(
             "cg_ic");
     if (name == "cholmod") return std::make_unique<Cholmod>();
+    if (name == "cg_amg") return make_hypre_cg_amg();
     std::string names;
     for (const auto& n : linear_solver_names()) names += (names.empty() ? "" : ", ") + n;
     throw_input_error("", "numerics.solver", fmt::format("unknown solver '{}'", name),

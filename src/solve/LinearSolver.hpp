@@ -32,6 +32,12 @@ public:
     /// Prepares for A: preconditioner, factorisation or hierarchy. A must stay alive and
     /// unchanged until the next setup().
     virtual void setup(const fem::CsrMatrix& A) = 0;
+    /// Like setup(A) for an A with the pattern of the last setup() and values close to its
+    /// (the next Picard iteration): a backend may keep the preconditioner it built for the old
+    /// values and only take the new matrix. cg_amg keeps its AMG hierarchy, and rebuilds it
+    /// inside solve() if it converges at less than half the rate of a fresh one; the others
+    /// set up anew. Solutions still meet the tolerance; only the iteration count may grow.
+    virtual void update(const fem::CsrMatrix& A) { setup(A); }
     /// Solves A x = b for the A of the last setup(); x holds the initial guess on entry.
     virtual SolveReport solve(std::span<const real> b, std::span<real> x,
                               const SolveControls& controls) = 0;
@@ -39,7 +45,8 @@ public:
 };
 
 /// "cg_jacobi" (Eigen CG, diagonal preconditioner), "cg_ic" (Eigen CG, incomplete Cholesky),
-/// "cholmod" (SuiteSparse supernodal Cholesky). Throws InputError for any other name.
+/// "cholmod" (SuiteSparse supernodal Cholesky), "cg_amg" (hypre CG, BoomerAMG V-cycle).
+/// Throws InputError for any other name.
 [[nodiscard]] std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name);
 [[nodiscard]] std::vector<std::string> linear_solver_names();
 
