@@ -16,6 +16,8 @@ packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # plots of the verification cases against their references (PNG)
+  gnuplot-nox
 )
 
 missing=()

@@ -24,6 +24,10 @@ add_test(NAME cli.prepare_dambreak
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/prepare.sh $<TARGET_FILE:frana>
                  ${PROJECT_SOURCE_DIR}/cases/lab/dambreak/case.toml ${CMAKE_CURRENT_BINARY_DIR}/output/cli_prepare)
 set_tests_properties(cli.prepare_dambreak PROPERTIES LABELS unit)
+add_test(NAME cli.run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run.sh $<TARGET_FILE:frana>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/output/cli_run)
+set_tests_properties(cli.run PROPERTIES LABELS unit)
 
 # Verification (label `verification`, minutes): exact and manufactured solutions, lab cases.
 file(GLOB FRANA_VERIFICATION_TESTS CONFIGURE_DEPENDS verification/*.cpp)

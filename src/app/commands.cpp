@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "app/initial_state.hpp"
+#include "sim/initial_state.hpp"
 #include "core/parallel.hpp"
 #include "frana/version.hpp"
 #include "io/atomic_file.hpp"
@@ -18,6 +18,10 @@
 #include "sim/Simulation.hpp"
 
 namespace frana::app {
+
+using sim::block_volume_by_material;
+using sim::build_initial_state;
+using sim::InitialState;
 
 namespace {
 

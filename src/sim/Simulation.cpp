@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "core/Stopwatch.hpp"
@@ -30,7 +31,15 @@ solve::FractionalStepParams fractional_step_params(const model::CaseSpec& spec) 
     p.picard_max = spec.numerics.picard_max;
     p.picard_tol = spec.numerics.picard_tol;
     p.regularisation = spec.numerics.N;
-    p.solver = spec.numerics.solver == "auto" ? "cg_jacobi" : spec.numerics.solver;
+    // "auto": CG + Jacobi for the momentum systems (cheap to set up, few iterations from the
+    // last iterate), CG + BoomerAMG for the pressure (iterations independent of the mesh
+    // size), as bench/bench_solvers measured at 100k nodes.
+    if (spec.numerics.solver == "auto") {
+        p.solver = "cg_jacobi";
+        p.pressure_solver = "cg_amg";
+    } else {
+        p.solver = p.pressure_solver = spec.numerics.solver;
+    }
     p.incremental = spec.numerics.scheme != "fractional_step_seed";
     return p;
 }
@@ -160,8 +169,15 @@ Simulation::Simulation(model::CaseSpec spec, model::ParticleCloud cloud, model::
     : spec_(std::move(spec)), cloud_(std::move(cloud)), solids_(std::move(solids)),
       mesher_(std::move(mesher)), options_(std::move(options)) {
     if (spec_.numerics.scheme == "monolithic")
-        throw_input_error(spec_.file, "numerics.scheme", "\"monolithic\" is not available",
+        throw_input_error(spec_.file.string(), "numerics.scheme", "\"monolithic\" is not available",
                           "\"fractional_step\" (or \"fractional_step_seed\")");
+    if (spec_.numerics.solver != "auto") {
+        const auto names = solve::linear_solver_names();
+        if (std::find(names.begin(), names.end(), spec_.numerics.solver) == names.end())
+            throw_input_error(spec_.file.string(), "numerics.solver",
+                              fmt::format("unknown solver \"{}\"", spec_.numerics.solver),
+                              fmt::format("\"auto\" or one of {}", fmt::join(names, ", ")));
+    }
     if (options_.end_time && !(*options_.end_time > 0))
         throw InputError(fmt::format("--end-time: must be > 0 (got {})", *options_.end_time));
 }
@@ -187,7 +203,7 @@ RunSummary Simulation::run() {
     {
         auto& s = steps_csv.stream();
         s << "step,time,dt,picard,picard_change,momentum_iterations,pressure_iterations,nodes,"
-             "isolated,added,removed,pushed_out";
+             "isolated,added,removed,pushed_out,volume_remeshed,volume_moved";
         for (const auto& m : materials) s << ",volume." << m.name;
         s << ",t_mesh,t_assembly,t_solve,t_output\n";
     }
@@ -270,6 +286,10 @@ RunSummary Simulation::run() {
             mesh = &mesher_.remesh(cloud_, solids_);
         const double t_mesh = clock.seconds();
         summary.timings.tessellation += t_mesh;
+        // Volume of the step's mesh before and after the move: the change is the solver's
+        // (incompressibility), the change from one step's "moved" to the next one's
+        // "remeshed" is the remeshing's and the add/remove's.
+        const real volume_remeshed = mesh::kept_volume(*mesh, cloud_.position());
 
         solve::StepReport r;
         try {
@@ -313,6 +333,7 @@ RunSummary Simulation::run() {
 
         // Add and remove particles on this step's mesh; the next step retessellates.
         const auto volumes = mesh::kept_volume_by_material(*mesh, cloud_, nmat);
+        const real volume_moved = mesh::kept_volume(*mesh, cloud_.position());
         const index_t isolated = cloud_.count(model::NodeFlag::isolated);
         const auto counts = mesh::add_remove_particles(cloud_, *mesh, solids_, add_remove);
         remesh = counts.added > 0 || counts.removed > 0;
@@ -322,6 +343,7 @@ RunSummary Simulation::run() {
                          r.picard_iterations, r.picard_change, r.momentum_iterations,
                          r.pressure_iterations, active, isolated, counts.added, counts.removed,
                          r.pushed_out_of_walls);
+        s << fmt::format(",{:.9g},{:.9g}", volume_remeshed, volume_moved);
         for (real v : volumes) s << fmt::format(",{:.9g}", v);
         s << fmt::format(",{:.4g},{:.4g},{:.4g},{:.4g}\n", t_mesh, r.assembly_seconds,
                          r.solve_seconds, t_output);

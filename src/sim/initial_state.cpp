@@ -1,10 +1,10 @@
-#include "app/initial_state.hpp"
+#include "sim/initial_state.hpp"
 
 #include "core/Stopwatch.hpp"
 #include "io/case_toml.hpp"
 #include "model/seeding.hpp"
 
-namespace frana::app {
+namespace frana::sim {
 
 InitialState build_initial_state(const std::filesystem::path& case_file, int threads) {
     model::CaseSpec spec = io::load_case(case_file);
@@ -23,4 +23,4 @@ std::vector<real> block_volume_by_material(const model::CaseSpec& spec) {
     return v;
 }
 
-} // namespace frana::app
+} // namespace frana::sim

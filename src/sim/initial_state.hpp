@@ -7,7 +7,7 @@
 #include "model/ParticleCloud.hpp"
 #include "model/Wall.hpp"
 
-namespace frana::app {
+namespace frana::sim {
 
 struct InitialState {
     model::CaseSpec spec;
@@ -23,4 +23,4 @@ InitialState build_initial_state(const std::filesystem::path& case_file, int thr
 /// Geometric volume of each material's blocks (before clipping), by material id.
 std::vector<real> block_volume_by_material(const model::CaseSpec& spec);
 
-} // namespace frana::app
+} // namespace frana::sim

@@ -28,7 +28,8 @@ FractionalStep::FractionalStep(FractionalStepParams params, const model::Materia
                                std::vector<model::Wall> walls)
     : params_(std::move(params)), materials_(materials), walls_(walls),
       solids_(std::move(walls), 0.0), momentum_solver_(make_linear_solver(params_.solver)),
-      pressure_solver_(make_linear_solver(params_.solver)) {}
+      pressure_solver_(make_linear_solver(
+          params_.pressure_solver.empty() ? params_.solver : params_.pressure_solver)) {}
 
 SolveReport FractionalStep::initial_pressure(model::ParticleCloud& cloud,
                                             const mesh::TetMesh& mesh) {
@@ -304,7 +305,12 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
         fem::apply_dirichlet(matrix_, rhs, free_surface, surface_increment);
         report.assembly_seconds += clock.seconds();
         clock.restart();
-        pressure_solver_->setup(matrix_);
+        // A new hierarchy/preconditioner per step; later Picard iterations change the matrix
+        // only through the geometry and keep it (update()).
+        if (it == 1)
+            pressure_solver_->setup(matrix_);
+        else
+            pressure_solver_->update(matrix_);
         for (index_t eq = 0; eq < n; ++eq) dp[eq] = free_surface[eq] ? -p_old[eq] : 0.0;
         const auto r = pressure_solver_->solve(rhs, dp, params_.pressure);
         for (index_t eq = 0; eq < n; ++eq) p[eq] = p_old[eq] + dp[eq];

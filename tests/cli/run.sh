@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# `frana run`: a short run writes every output of DESIGN 7 and nothing half-written; a run
+# that diverges exits 2 with one line, keeps its outputs and says so in summary.json; an
+# unknown solver is one line and writes nothing.
+# Usage: run.sh FRANA_EXECUTABLE SOURCE_DIR OUT_DIR
+set -u
+frana=$1 source=$2 out=$3
+rm -rf "$out" && mkdir -p "$out"
+passed=0 failed=0
+check() { # check NAME CONDITION...
+  local name=$1; shift
+  if "$@"; then passed=$((passed + 1)); else echo "FAIL: $name"; failed=$((failed + 1)); fi
+}
+
+# A short Couette run.
+"$frana" run "$source/cases/lab/couette/case.toml" -o "$out/couette" --end-time 0.02 \
+  --threads 2 --quiet > "$out/couette.log" 2>&1
+check "couette run exits 0" [ $? -eq 0 ]
+for f in results.pvd probes.csv steps.csv summary.json vtk/step_00000.vtu vtk/step_00010.vtu; do
+  check "couette writes $f" [ -s "$out/couette/$f" ]
+done
+check "no .part or temporary file left" \
+  [ "$(find "$out/couette" -name '*.part' -o -name '.*.tmp.*' | wc -l)" -eq 0 ]
+check "probes.csv header" grep -qx 'time,V,F_lid.x,F_lid.y,F_lid.z' <(head -1 "$out/couette/probes.csv")
+check "probes.csv one row per step plus t = 0" [ "$(wc -l < "$out/couette/probes.csv")" -eq 12 ]
+for key in case version status end_time steps nodes_max wall_seconds us_per_node_step timings \
+           volume_start volume_end probes warnings; do
+  check "summary.json has $key" grep -q "\"$key\"" "$out/couette/summary.json"
+done
+check "status completed" grep -q '"status": "completed"' "$out/couette/summary.json"
+
+# A time step far too large for the flow: diverges at the first step.
+cat > "$out/diverging.toml" <<'TOML'
+gravity = [0.0, 0.0, -9.81]
+[case]
+name = "diverging"
+[time]
+end = 2
+dt = 0.05
+dt_max = 0.05
+[output]
+every = 0.1
+[numerics]
+spacing = 0.01
+[[material]]
+name = "water"
+model = "newtonian"
+density = 1000
+viscosity = 1e-3
+[[block]]
+material = "water"
+box = [[0.0, 0.0, 0.0], [0.05, 0.03, 0.1]]
+lattice = "jittered"
+[[wall]]
+box = [[0.0, 0.0, 0.0], [0.3, 0.03, 0.2]]
+open_top = true
+TOML
+"$frana" run "$out/diverging.toml" -o "$out/diverging" --quiet > "$out/diverging.log" 2>&1
+status=$?
+check "diverging run exits 2" [ $status -eq 2 ]
+check "one line on stderr naming the step" grep -q "diverged at step 1, t = 0.05 s" "$out/diverging.log"
+check "summary says diverged" grep -q '"status": "diverged"' "$out/diverging/summary.json"
+check "the t = 0 output is kept" [ -s "$out/diverging/vtk/step_00000.vtu" ]
+
+# An unknown solver: exit 1, one line naming the file and the key, no output folder.
+sed 's/^alpha = 1.4/alpha = 1.4\nsolver = "pardiso"/' "$source/cases/lab/couette/case.toml" \
+  > "$out/bad_solver.toml"
+"$frana" run "$out/bad_solver.toml" -o "$out/bad_solver" > "$out/bad_solver.log" 2>&1
+status=$?
+check "unknown solver exits 1" [ $status -eq 1 ]
+check "unknown solver: one line" [ "$(wc -l < "$out/bad_solver.log")" -eq 1 ]
+check "unknown solver names file and key" grep -q "bad_solver.toml: numerics.solver" "$out/bad_solver.log"
+check "unknown solver writes nothing" [ ! -e "$out/bad_solver" ]
+
+echo "$passed passed, $failed failed"
+[ $failed -eq 0 ]

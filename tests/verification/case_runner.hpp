@@ -1,0 +1,71 @@
+#pragma once
+// Runs a case file through the driver of `frana run` for the verification tests, quietly, into
+// the test's output folder; keeps the final state for the assertions.
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "sim/Simulation.hpp"
+#include "sim/initial_state.hpp"
+
+namespace frana::test {
+
+struct CaseRun {
+    std::unique_ptr<sim::Simulation> simulation;
+    sim::RunSummary summary;
+    model::ParticleCloud initial; ///< the cloud before the first step
+
+    [[nodiscard]] const model::ParticleCloud& cloud() const { return simulation->cloud(); }
+    /// Relative change of the kept volume of material k over the run.
+    [[nodiscard]] real volume_change(index_t k = 0) const {
+        return summary.volume_end.at(k) / summary.volume_start.at(k) - 1;
+    }
+};
+
+inline std::filesystem::path test_output(const std::string& name) {
+    return std::filesystem::path(FRANA_TEST_OUTPUT_DIR) / name;
+}
+
+inline CaseRun run_case(const std::filesystem::path& case_file, const std::string& name,
+                        std::optional<real> end_time = std::nullopt, int threads = 2) {
+    const auto out = test_output(name);
+    std::filesystem::remove_all(out);
+    auto state = sim::build_initial_state(case_file, threads);
+    CaseRun run;
+    run.initial = state.cloud;
+    sim::RunOptions options;
+    options.out = out;
+    options.threads = threads;
+    options.end_time = end_time;
+    options.progress = false;
+    run.simulation = std::make_unique<sim::Simulation>(std::move(state.spec), std::move(state.cloud),
+                                                       std::move(state.solids),
+                                                       std::move(state.mesher), options);
+    run.summary = run.simulation->run();
+    return run;
+}
+
+/// Writes `text` as a case file in the test's output folder and returns its path.
+inline std::filesystem::path write_case(const std::string& name, const std::string& text) {
+    const auto dir = test_output("cases");
+    std::filesystem::create_directories(dir);
+    const auto file = dir / (name + ".toml");
+    std::ofstream(file) << text;
+    return file;
+}
+
+/// Volume-weighted centroid of the moving nodes of material k.
+inline Vec3 centroid(const model::ParticleCloud& c, index_t k = 0) {
+    Vec3 s = Vec3::Zero();
+    real v = 0;
+    for (index_t i = 0; i < c.size(); ++i)
+        if (!c.is_fixed(i) && c.material()[i] == k) {
+            s += c.volume()[i] * c.position()[i];
+            v += c.volume()[i];
+        }
+    return v > 0 ? Vec3(s / v) : Vec3(s);
+}
+
+} // namespace frana::test
