@@ -40,6 +40,7 @@ nightly: build
 bench: build
 	$(BUILD)/bench/frana_bench_mesh
 	$(BUILD)/bench/frana_bench_solvers
+	$(BUILD)/bench/frana_bench_step
 
 # Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer, in a Debug build of its own.
 asan: deps

@@ -6,3 +6,7 @@ target_link_libraries(frana_bench_mesh PRIVATE frana_lib benchmark::benchmark)
 # OpenMP (Eigen) and OpenBLAS (CHOLMOD) threads besides TBB's.
 add_executable(frana_bench_solvers bench_solvers.cpp)
 target_link_libraries(frana_bench_solvers PRIVATE frana_lib OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+
+# Whole steps of a 3D dam break with ~100k nodes: us per node-step and its breakdown.
+add_executable(frana_bench_step bench_step.cpp)
+target_link_libraries(frana_bench_step PRIVATE frana_lib OpenMP::OpenMP_CXX)

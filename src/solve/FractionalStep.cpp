@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/Stopwatch.hpp"
+#include "core/parallel.hpp"
 #include "core/error.hpp"
 #include "fem/dirichlet.hpp"
 #include "fem/tet_kernels.hpp"
@@ -133,6 +134,7 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
     std::array<Field, 3> coupling, projection;
     for (auto& c : projection) c.resize(p.size());
     std::vector<real> tau(rho.size(), 0.0);
+    std::vector<fem::ElementVector> forces(rho.size()); // lagged viscous coupling, per element
     std::vector<Vec3> grad_p_old(rho.size(), Vec3::Zero());
 
     // (D^T q)_(b,i) = integral q dN_b/dx_i = |V|/4 dN_b/dx_i sum_a q_a: the pressure force.
@@ -162,14 +164,14 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
             if (eq != invalid_index && !wall[eq])
                 for (int i = 0; i < 3; ++i) x[node][i] += dt * v_iter[i][eq];
         }
-        for (index_t k = 0; k < ntets; ++k) {
+        parallel_for(ntets, [&](index_t k) {
             const auto& t = mesh.kept_tet(k);
             geometry[k] = fem::tet_geometry(x[t[0]], x[t[1]], x[t[2]], x[t[3]]);
-        }
+        });
         // Element viscosity from the previous iterate (seed 4.58-4.59): the mean over the
         // element's moving nodes of each node's law at the element's strain rate and mean
         // pressure (DESIGN.md 4).
-        for (index_t k = 0; k < ntets; ++k) {
+        parallel_for(ntets, [&](index_t k) {
             const fem::Mat3 d = fem::strain_rate(geometry[k], tet_velocity(k, v_iter));
             const auto& eqs = pattern_.tet_equations(k);
             const real p_e = 0.25 * (p[eqs[0]] + p[eqs[1]] + p[eqs[2]] + p[eqs[3]]);
@@ -182,12 +184,12 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                     ++moving;
                 }
             mu[k] = m / moving;
-        }
+        });
         // Pressure stabilisation (incremental form): per element tau and grad p^n, per node the
         // projection pi of grad p^n (volume-weighted mean of the element gradients).
         const bool stabilised = params_.incremental && params_.stabilisation > 0;
         if (stabilised) {
-            for (index_t k = 0; k < ntets; ++k) {
+            parallel_for(ntets, [&](index_t k) {
                 const auto& eqs = pattern_.tet_equations(k);
                 const real vol = fem::measure(geometry[k]);
                 const real he = std::cbrt(6.0 * std::sqrt(2.0) * vol);
@@ -200,7 +202,7 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                 tau[k] = 1.0 / (params_.stabilisation * rho[k] / dt + 4.0 * mu[k] / (he * he) +
                                 2.0 * rho[k] * vbar.norm() / he);
                 grad_p_old[k] = geometry[k].grad.transpose() * pe;
-            }
+            });
             pattern_.assemble_vector(
                 scratch,
                 [&](index_t k) -> fem::Vec4 {
@@ -227,10 +229,10 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
         for (int i = 0; i < 3; ++i) coupling[i].assign(p.size(), 0.0);
         {
             // Lagged i != j viscous coupling, from the current iterate.
-            std::vector<fem::ElementVector> forces(static_cast<std::size_t>(ntets));
-            for (index_t k = 0; k < ntets; ++k)
+            parallel_for(ntets, [&](index_t k) {
                 forces[k] =
                     fem::viscous_coupling_force(geometry[k], mu[k], tet_velocity(k, v_iter));
+            });
             for (int i = 0; i < 3; ++i)
                 pattern_.assemble_vector(
                     coupling[i],

@@ -1,0 +1,89 @@
+// Whole PFEM steps of a 3D dam break with ~100k nodes (DESIGN.md section 9): microseconds per
+// node-step, split into tessellation (remesh: Delaunay, alpha shape, boundary), assembly,
+// linear solves and the rest (add/remove particles, bookkeeping), at 1 and 2 threads.
+// Usage: frana_bench_step [steps = 20] [spacing = 0.01]
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <omp.h>
+
+#include "core/Stopwatch.hpp"
+#include "core/memory.hpp"
+#include "core/parallel.hpp"
+#include "mesh/Mesher.hpp"
+#include "mesh/add_remove.hpp"
+#include "model/seeding.hpp"
+#include "sim/Simulation.hpp"
+#include "solve/FractionalStep.hpp"
+
+namespace {
+using namespace frana;
+
+model::CaseSpec dam_break(real h) {
+    model::CaseSpec spec;
+    spec.info.name = "bench_dam_break";
+    spec.numerics.spacing = h;
+    spec.time.dt = 5e-4;
+    spec.materials.add({.name = "water", .density = 1000, .viscosity = 1e-3});
+    model::Wall tank;
+    tank.geometry = model::BoxWall{model::Box{Vec3::Zero(), Vec3(1.6, 0.35, 1.0)}, true};
+    spec.walls.push_back(tank);
+    model::Block water;
+    water.material = 0;
+    water.shape = model::Box{Vec3::Zero(), Vec3(0.35, 0.35, 0.8)};
+    water.lattice = model::Lattice::jittered;
+    spec.blocks.push_back(water);
+    return spec;
+}
+
+void run(int threads, int steps, real h) {
+    const ThreadLimit limit(threads);
+    omp_set_num_threads(threads);
+    const model::CaseSpec spec = dam_break(h);
+    model::ParticleCloud cloud = model::seed_particles(spec);
+    const model::Solids solids = model::case_solids(spec);
+    mesh::Mesher mesher(mesh::mesher_params(spec.numerics, threads));
+    solve::FractionalStep scheme(sim::fractional_step_params(spec), spec.materials, spec.walls);
+    const mesh::AddRemoveParams ar{h, spec.numerics.r_min, spec.numerics.r_max};
+    scheme.initial_pressure(cloud, mesher.remesh(cloud, solids));
+
+    double mesh_s = 0, assembly_s = 0, solve_s = 0, other_s = 0, node_steps = 0;
+    int picard = 0, momentum_it = 0, pressure_it = 0;
+    const Stopwatch total;
+    for (int s = 0; s < steps; ++s) {
+        Stopwatch c;
+        const mesh::TetMesh& m = mesher.remesh(cloud, solids);
+        mesh_s += c.seconds();
+        const auto r = scheme.advance(cloud, m);
+        assembly_s += r.assembly_seconds;
+        solve_s += r.solve_seconds;
+        picard += r.picard_iterations;
+        momentum_it += r.momentum_iterations;
+        pressure_it += r.pressure_iterations;
+        c.restart();
+        mesh::add_remove_particles(cloud, m, solids, ar);
+        other_s += c.seconds();
+        node_steps += m.tessellated_nodes;
+    }
+    const double wall = total.seconds();
+    const double rest = wall - mesh_s - assembly_s - solve_s;
+    const auto us = [&](double seconds) { return 1e6 * seconds / node_steps; };
+    std::printf("%d thread%s, %d steps, %.0f nodes per step: %.1f us per node-step = "
+                "tessellation %.1f + assembly %.1f + solves %.1f + other %.1f "
+                "(Picard %.1f per step; momentum %.0f and pressure %.0f iterations per step)\n",
+                threads, threads > 1 ? "s" : "", steps, node_steps / steps, us(wall), us(mesh_s),
+                us(assembly_s), us(solve_s), us(rest), double(picard) / steps,
+                double(momentum_it) / steps, double(pressure_it) / steps);
+    std::fflush(stdout);
+}
+} // namespace
+
+int main(int argc, char** argv) {
+    frana::tune_allocator();
+    const int steps = argc > 1 ? std::atoi(argv[1]) : 20;
+    const frana::real h = argc > 2 ? std::atof(argv[2]) : 0.01;
+    std::printf("3D dam break (0.35 x 0.35 x 0.8 m column in a 1.6 m tank), h = %g m, dt = 5e-4 s\n",
+                h);
+    for (int threads : {1, 2}) run(threads, steps, h);
+}
