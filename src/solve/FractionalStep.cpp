@@ -23,6 +23,24 @@ real norm(const std::array<Field, 3>& v) {
     return std::sqrt(s);
 }
 
+/// Element density: the mean over the element's moving nodes (DESIGN.md 4).
+std::vector<real> element_density(const model::ParticleCloud& cloud, const mesh::TetMesh& mesh,
+                                  const model::MaterialTable& materials) {
+    std::vector<real> rho(static_cast<std::size_t>(mesh.kept_count()));
+    const auto mat = cloud.material();
+    for (index_t k = 0; k < mesh.kept_count(); ++k) {
+        real r = 0;
+        int moving = 0;
+        for (index_t v : mesh.kept_tet(k))
+            if (!cloud.is_fixed(v)) {
+                r += materials[mat[v]].density;
+                ++moving;
+            }
+        rho[k] = r / moving;
+    }
+    return rho;
+}
+
 } // namespace
 
 FractionalStep::FractionalStep(FractionalStepParams params, const model::MaterialTable& materials,
@@ -38,20 +56,11 @@ SolveReport FractionalStep::initial_pressure(model::ParticleCloud& cloud,
     pattern_.build(mesh, dofs_);
     const index_t n = dofs_.size();
     const auto x = cloud.position();
-    const auto mat = cloud.material();
     std::vector<fem::TetGeometry> geometry(static_cast<std::size_t>(mesh.kept_count()));
-    std::vector<real> rho(geometry.size());
+    const std::vector<real> rho = element_density(cloud, mesh, materials_);
     for (index_t k = 0; k < mesh.kept_count(); ++k) {
         const auto& t = mesh.kept_tet(k);
         geometry[k] = fem::tet_geometry(x[t[0]], x[t[1]], x[t[2]], x[t[3]]);
-        real r = 0;
-        int moving = 0;
-        for (index_t v : t)
-            if (!cloud.is_fixed(v)) {
-                r += materials_[mat[v]].density;
-                ++moving;
-            }
-        rho[k] = r / moving;
     }
     pattern_.assemble_matrix(
         matrix_, [&](index_t k) -> fem::Mat4 { return fem::laplacian(geometry[k]) / rho[k]; },
@@ -87,18 +96,8 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
     const auto x0 = cloud.position();
     const auto mat = cloud.material();
 
-    // Element density: the mean over the element's moving nodes (DESIGN.md 4).
-    std::vector<real> rho(static_cast<std::size_t>(ntets)), mu(rho.size());
-    for (index_t k = 0; k < ntets; ++k) {
-        real r = 0;
-        int moving = 0;
-        for (index_t v : mesh.kept_tet(k))
-            if (!cloud.is_fixed(v)) {
-                r += materials_[mat[v]].density;
-                ++moving;
-            }
-        rho[k] = r / moving;
-    }
+    const std::vector<real> rho = element_density(cloud, mesh, materials_);
+    std::vector<real> mu(rho.size());
 
     // Unknowns: velocity components and pressure of the active nodes.
     std::array<Field, 3> v_old, v_iter, v_pred;
