@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
     frana::tune_allocator();
     const int steps = argc > 1 ? std::atoi(argv[1]) : 20;
     const frana::real h = argc > 2 ? std::atof(argv[2]) : 0.01;
-    std::printf("3D dam break (0.35 x 0.35 x 0.8 m column in a 1.6 m tank), h = %g m, dt = 5e-4 s\n",
-                h);
+    std::printf(
+        "3D dam break (0.35 x 0.35 x 0.8 m column in a 1.6 m tank), h = %g m, dt = 5e-4 s\n", h);
     for (int threads : {1, 2}) run(threads, steps, h);
 }

@@ -1,14 +1,13 @@
 #include "app/commands.hpp"
 
 #include <cstdio>
-#include <unistd.h>
 #include <fstream>
 #include <iterator>
+#include <unistd.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "sim/initial_state.hpp"
 #include "core/parallel.hpp"
 #include "frana/version.hpp"
 #include "io/atomic_file.hpp"
@@ -16,6 +15,7 @@
 #include "io/vtk_output.hpp"
 #include "mesh/boundary.hpp"
 #include "sim/Simulation.hpp"
+#include "sim/initial_state.hpp"
 
 namespace frana::app {
 

@@ -218,8 +218,8 @@ RunSummary Simulation::run() {
         Stopwatch c;
         std::vector<Vec3> forces;
         if (probes.needs_wall_forces())
-            forces = wall_forces(cloud_, *mesh, materials,
-                                 static_cast<index_t>(spec_.walls.size()), spec_.numerics.N);
+            forces = wall_forces(cloud_, *mesh, materials, static_cast<index_t>(spec_.walls.size()),
+                                 spec_.numerics.N);
         probes.sample(t, cloud_, *mesh, materials, forces);
         probes.write_row(probes_csv.stream());
         probes_csv.stream().flush();
@@ -263,11 +263,10 @@ RunSummary Simulation::run() {
 
     const auto diverge = [&](const std::string& what) {
         summary.status = "diverged";
-        summary.failure = fmt::format("diverged at step {}, t = {:.6g} s: {}; the outputs up to "
-                                      "t = {:.6g} s are kept",
-                                      step, t, what, series.entries().empty()
-                                                         ? 0.0
-                                                         : series.entries().back().time);
+        summary.failure = fmt::format(
+            "diverged at step {}, t = {:.6g} s: {}; the outputs up to "
+            "t = {:.6g} s are kept",
+            step, t, what, series.entries().empty() ? 0.0 : series.entries().back().time);
     };
 
     while (t < end * (1 - 1e-12)) {
@@ -316,19 +315,17 @@ RunSummary Simulation::run() {
         const Worst w = worst_node(cloud_);
         if (!w.finite || w.speed > v_limit) {
             const Vec3& x = cloud_.position()[w.node];
-            diverge(fmt::format("{} at node {} ({}) at ({:.4g}, {:.4g}, {:.4g})",
-                                w.finite ? fmt::format("|v| = {:.3g} m/s > {:.3g} m/s",
-                                                       w.speed, v_limit)
-                                         : std::string("non-finite velocity or pressure"),
-                                w.node, materials[cloud_.material()[w.node]].name, x.x(),
-                                x.y(), x.z()));
+            diverge(fmt::format(
+                "{} at node {} ({}) at ({:.4g}, {:.4g}, {:.4g})",
+                w.finite ? fmt::format("|v| = {:.3g} m/s > {:.3g} m/s", w.speed, v_limit)
+                         : std::string("non-finite velocity or pressure"),
+                w.node, materials[cloud_.material()[w.node]].name, x.x(), x.y(), x.z()));
             break;
         }
 
         const double before_output = summary.timings.output;
         record(t);
-        if (t >= next_output - 1e-9 * spec_.output.every || t >= end * (1 - 1e-12))
-            output(t, step);
+        if (t >= next_output - 1e-9 * spec_.output.every || t >= end * (1 - 1e-12)) output(t, step);
         const double t_output = summary.timings.output - before_output;
 
         // Add and remove particles on this step's mesh; the next step retessellates.
@@ -362,8 +359,8 @@ RunSummary Simulation::run() {
     steps_csv.close();
     summary.wall_seconds = wall.seconds();
     const auto& tm = summary.timings;
-    summary.timings.other = std::max(
-        0.0, summary.wall_seconds - tm.tessellation - tm.assembly - tm.solve - tm.output);
+    summary.timings.other =
+        std::max(0.0, summary.wall_seconds - tm.tessellation - tm.assembly - tm.solve - tm.output);
     progress(true);
     write_summary(options_.out / "summary.json", spec_, summary, probes, options_.threads);
     if (summary.status == "diverged") throw RuntimeFailure(summary.failure);

@@ -42,8 +42,8 @@ struct RunSummary {
     std::string status = "completed"; ///< "completed", "stopped" or "diverged"
     real end_time = 0;                ///< time reached
     index_t steps = 0;
-    index_t nodes_max = 0;          ///< most active nodes in a step
-    double node_steps = 0;          ///< sum over steps of the active nodes
+    index_t nodes_max = 0; ///< most active nodes in a step
+    double node_steps = 0; ///< sum over steps of the active nodes
     double wall_seconds = 0;
     RunTimings timings;
     std::vector<real> volume_start; ///< kept mesh volume per material, m3

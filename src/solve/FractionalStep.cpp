@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "core/Stopwatch.hpp"
-#include "core/parallel.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "fem/dirichlet.hpp"
 #include "fem/tet_kernels.hpp"
 #include "model/rheology.hpp"
@@ -51,7 +51,7 @@ FractionalStep::FractionalStep(FractionalStepParams params, const model::Materia
           params_.pressure_solver.empty() ? params_.solver : params_.pressure_solver)) {}
 
 SolveReport FractionalStep::initial_pressure(model::ParticleCloud& cloud,
-                                            const mesh::TetMesh& mesh) {
+                                             const mesh::TetMesh& mesh) {
     dofs_ = fem::DofMap(mesh, cloud.size());
     pattern_.build(mesh, dofs_);
     const index_t n = dofs_.size();

@@ -30,9 +30,9 @@ struct FractionalStepParams {
     Vec3 gravity{0, 0, -9.81};
     int picard_max = 6;
     real picard_tol = 1e-2;
-    std::string solver = "cg_jacobi";   ///< momentum systems (LinearSolver.hpp names)
-    std::string pressure_solver;        ///< pressure systems; empty = `solver`
-    real regularisation = 1000; ///< N of the Bingham and frictional laws, s
+    std::string solver = "cg_jacobi"; ///< momentum systems (LinearSolver.hpp names)
+    std::string pressure_solver;      ///< pressure systems; empty = `solver`
+    real regularisation = 1000;       ///< N of the Bingham and frictional laws, s
     /// Predictor with p^n and a solve for the increment, stabilised by the projection term
     /// below. false: the seed's non-incremental form (no pressure in the predictor).
     bool incremental = true;

@@ -40,9 +40,9 @@ inline CaseRun run_case(const std::filesystem::path& case_file, const std::strin
     options.threads = threads;
     options.end_time = end_time;
     options.progress = false;
-    run.simulation = std::make_unique<sim::Simulation>(std::move(state.spec), std::move(state.cloud),
-                                                       std::move(state.solids),
-                                                       std::move(state.mesher), options);
+    run.simulation = std::make_unique<sim::Simulation>(
+        std::move(state.spec), std::move(state.cloud), std::move(state.solids),
+        std::move(state.mesher), options);
     run.summary = run.simulation->run();
     return run;
 }

@@ -112,14 +112,14 @@ TEST_F(DamBreak, SurgeFrontFollowsKoshizukaOka) {
         for (const auto& s : front) sim << s.T << "," << s.Z << "\n";
     }
     const fsys::path script = source / "tests/verification/plots/dam_break.gp";
-    const std::string command = fmt::format("gnuplot -e \"folder='{}'\" {} 2>/dev/null",
-                                            out().string(), script.string());
+    const std::string command =
+        fmt::format("gnuplot -e \"folder='{}'\" {} 2>/dev/null", out().string(), script.string());
     if (std::system(command.c_str()) != 0)
-        std::printf("no plot: gnuplot failed or is missing (scripts/install-deps.sh installs it)\n");
+        std::printf(
+            "no plot: gnuplot failed or is missing (scripts/install-deps.sh installs it)\n");
     std::printf("dam break: %ld steps, %.1f s, %.1f us per node-step; volume %+.3f %% at T = 3\n",
-                static_cast<long>(summary.steps), summary.wall_seconds,
-                summary.us_per_node_step(), 100 * (summary.volume_end.at(0) /
-                                                       summary.volume_start.at(0) - 1));
+                static_cast<long>(summary.steps), summary.wall_seconds, summary.us_per_node_step(),
+                100 * (summary.volume_end.at(0) / summary.volume_start.at(0) - 1));
 }
 
 // Not met yet (docs/solver-notes.md): the kept volume drifts by -5 % by T = 3 at L/25 (-5 % to

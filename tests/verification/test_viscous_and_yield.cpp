@@ -50,9 +50,8 @@ extent = [[-0.6, -0.1], [0.6, 0.1]]
 } // namespace
 
 TEST(Couette, MovingLidGivesTheLinearProfile) {
-    const auto run =
-        ft::run_case(std::filesystem::path(FRANA_SOURCE_DIR) / "cases/lab/couette/case.toml",
-                     "couette");
+    const auto run = ft::run_case(
+        std::filesystem::path(FRANA_SOURCE_DIR) / "cases/lab/couette/case.toml", "couette");
     const real U = 0.01, H = 0.05;
     // Away from the layer's free ends (where the flow turns), u(z) = U z / H within 2 % of U.
     real worst = 0;
@@ -86,8 +85,8 @@ TEST(FrictionalBlock, DISABLED_StaysAtRestBelowItsYieldAngle) {
     // tan(theta) = tan(phi) / sqrt(3), theta ~ 22 deg. At 15 deg the block holds: its
     // centroid moves less than h in 1 s.
     const real h = 0.01;
-    const auto run = ft::run_case(ft::write_case("block15", tilted_block_case("block15", sand, 15, 1.0)),
-                                  "block15");
+    const auto run = ft::run_case(
+        ft::write_case("block15", tilted_block_case("block15", sand, 15, 1.0)), "block15");
     const real moved = (ft::centroid(run.cloud()) - ft::centroid(run.initial)).norm();
     std::printf("frictional block at 15 deg: centroid moved %.3g h in 1 s, volume %+.3f %%\n",
                 moved / h, 100 * run.volume_change());
@@ -98,8 +97,8 @@ TEST(FrictionalBlock, DISABLED_StaysAtRestBelowItsYieldAngle) {
 // Flows (9.4 h downslope in 0.2 s) but its kept volume grows by 14 %: not met yet.
 TEST(FrictionalBlock, DISABLED_FlowsAboveItsYieldAngle) {
     const real h = 0.01;
-    const auto run = ft::run_case(ft::write_case("block50", tilted_block_case("block50", sand, 50, 0.2)),
-                                  "block50");
+    const auto run = ft::run_case(
+        ft::write_case("block50", tilted_block_case("block50", sand, 50, 0.2)), "block50");
     const Vec3 moved = ft::centroid(run.cloud()) - ft::centroid(run.initial);
     std::printf("frictional block at 50 deg: centroid moved %.3g h downslope in 0.2 s, volume "
                 "%+.3f %%\n",

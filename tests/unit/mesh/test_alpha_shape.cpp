@@ -268,8 +268,7 @@ struct TankFixture {
         fmo::Wall tank;
         tank.geometry = fmo::BoxWall{fmo::Box{Vec3::Zero(), Vec3(W, W, 1.5 * H)}, true};
         spec.walls.push_back(tank);
-        spec.blocks.push_back(
-            ft::box_block(Vec3::Zero(), Vec3(W, W, H), fmo::Lattice::jittered));
+        spec.blocks.push_back(ft::box_block(Vec3::Zero(), Vec3(W, W, H), fmo::Lattice::jittered));
         cloud = fmo::seed_particles(spec);
         auto params = ft::mesher_params(h);
         params.alpha_shape.drop_contact_wedges = drop_wedges;
@@ -278,8 +277,8 @@ struct TankFixture {
         const auto& m = mesher.mesh();
         for (index_t e : m.kept)
             for (index_t v : m.tets[e])
-                if (cloud.is_fixed(v)) highest_wall_node = std::max(highest_wall_node,
-                                                                    cloud.position()[v].z());
+                if (cloud.is_fixed(v))
+                    highest_wall_node = std::max(highest_wall_node, cloud.position()[v].z());
     }
     real volume = 0;
     real highest_wall_node = 0;
@@ -301,8 +300,8 @@ TEST(AlphaShape, ContactLineWedgesAboveTheWaterAreDropped) {
     // The wall nodes at the contact line face the air: p = 0 there.
     for (index_t i = 0; i < with.cloud.size(); ++i) {
         const Vec3& p = with.cloud.position()[i];
-        if (with.cloud.has(i, fmo::NodeFlag::wall) &&
-            with.cloud.has(i, fmo::NodeFlag::active) && std::abs(p.z() - with.H) < 1e-9) {
+        if (with.cloud.has(i, fmo::NodeFlag::wall) && with.cloud.has(i, fmo::NodeFlag::active) &&
+            std::abs(p.z() - with.H) < 1e-9) {
             EXPECT_TRUE(with.cloud.has(i, fmo::NodeFlag::free_surface)) << p.transpose();
         }
     }
