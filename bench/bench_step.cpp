@@ -1,10 +1,13 @@
 // Whole PFEM steps of a 3D dam break with ~100k nodes (DESIGN.md section 9): microseconds per
 // node-step, split into tessellation (remesh: Delaunay, alpha shape, boundary), assembly,
 // linear solves and the rest (add/remove particles, bookkeeping), at 1 and 2 threads.
-// Usage: frana_bench_step [steps = 20] [spacing = 0.01]
+// Usage: frana_bench_step [steps = 20] [spacing = 0.01] [threads = 1,2] [pressure tolerance]
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <omp.h>
 
@@ -37,20 +40,31 @@ model::CaseSpec dam_break(real h) {
     return spec;
 }
 
-void run(int threads, int steps, real h) {
+/// CPU seconds of the whole process (all threads).
+double cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+void run(int threads, int steps, real h, real pressure_tolerance) {
     const ThreadLimit limit(threads);
     omp_set_num_threads(threads);
     const model::CaseSpec spec = dam_break(h);
     model::ParticleCloud cloud = model::seed_particles(spec);
     const model::Solids solids = model::case_solids(spec);
     mesh::Mesher mesher(mesh::mesher_params(spec.numerics, threads));
-    solve::FractionalStep scheme(sim::fractional_step_params(spec), spec.materials, spec.walls);
+    solve::FractionalStepParams params = sim::fractional_step_params(spec);
+    if (pressure_tolerance > 0) params.pressure.relative_tolerance = pressure_tolerance;
+    solve::FractionalStep scheme(params, spec.materials, spec.walls);
     const mesh::AddRemoveParams ar{h, spec.numerics.r_min, spec.numerics.r_max};
     scheme.initial_pressure(cloud, mesher.remesh(cloud, solids));
 
     double mesh_s = 0, assembly_s = 0, solve_s = 0, other_s = 0, node_steps = 0;
+    double momentum_s = 0, setup_s = 0;
     int picard = 0, momentum_it = 0, pressure_it = 0;
     const Stopwatch total;
+    const double cpu0 = cpu_seconds();
     for (int s = 0; s < steps; ++s) {
         Stopwatch c;
         const mesh::TetMesh& m = mesher.remesh(cloud, solids);
@@ -58,6 +72,8 @@ void run(int threads, int steps, real h) {
         const auto r = scheme.advance(cloud, m);
         assembly_s += r.assembly_seconds;
         solve_s += r.solve_seconds;
+        momentum_s += r.momentum_seconds;
+        setup_s += r.pressure_setup_seconds;
         picard += r.picard_iterations;
         momentum_it += r.momentum_iterations;
         pressure_it += r.pressure_iterations;
@@ -67,14 +83,28 @@ void run(int threads, int steps, real h) {
         node_steps += m.tessellated_nodes;
     }
     const double wall = total.seconds();
+    const double cpu = cpu_seconds() - cpu0;
     const double rest = wall - mesh_s - assembly_s - solve_s;
     const auto us = [&](double seconds) { return 1e6 * seconds / node_steps; };
     std::printf("%d thread%s, %d steps, %.0f nodes per step: %.1f us per node-step = "
                 "tessellation %.1f + assembly %.1f + solves %.1f + other %.1f "
-                "(Picard %.1f per step; momentum %.0f and pressure %.0f iterations per step)\n",
+                "(Picard %.1f per step; momentum %.0f and pressure %.0f iterations per step; "
+                "CPU %.1f us per node-step)\n",
                 threads, threads > 1 ? "s" : "", steps, node_steps / steps, us(wall), us(mesh_s),
                 us(assembly_s), us(solve_s), us(rest), double(picard) / steps,
-                double(momentum_it) / steps, double(pressure_it) / steps);
+                double(momentum_it) / steps, double(pressure_it) / steps, us(cpu));
+    std::printf("  solves = momentum %.2f + pressure setup %.2f + pressure iterations %.2f\n",
+                us(momentum_s), us(setup_s), us(solve_s - momentum_s - setup_s));
+    // A fingerprint of the final state, to compare variants of the solver.
+    real speed = 0, pressure = 0, height = 0;
+    for (index_t i = 0; i < cloud.size(); ++i) {
+        speed += cloud.velocity()[i].norm();
+        pressure += cloud.pressure()[i];
+        height += cloud.position()[i].z();
+    }
+    std::printf("  final state: %d nodes, mean |v| %.9g m/s, mean p %.9g Pa, mean z %.9g m\n",
+                int(cloud.size()), speed / cloud.size(), pressure / cloud.size(),
+                height / cloud.size());
     std::fflush(stdout);
 }
 } // namespace
@@ -83,7 +113,12 @@ int main(int argc, char** argv) {
     frana::tune_allocator();
     const int steps = argc > 1 ? std::atoi(argv[1]) : 20;
     const frana::real h = argc > 2 ? std::atof(argv[2]) : 0.01;
+    std::vector<int> thread_counts;
+    std::stringstream list(argc > 3 ? argv[3] : "1,2");
+    for (std::string t; std::getline(list, t, ',');) thread_counts.push_back(std::atoi(t.c_str()));
+    const frana::real tolerance = argc > 4 ? std::atof(argv[4]) : 0;
     std::printf(
         "3D dam break (0.35 x 0.35 x 0.8 m column in a 1.6 m tank), h = %g m, dt = 5e-4 s\n", h);
-    for (int threads : {1, 2}) run(threads, steps, h);
+    if (tolerance > 0) std::printf("pressure tolerance %g\n", tolerance);
+    for (int threads : thread_counts) run(threads, steps, h, tolerance);
 }

@@ -5,15 +5,18 @@
 
 namespace frana {
 
+// The control is constructed in place: a global_control that is copied or moved from a
+// temporary is not registered with TBB, and the temporary's destructor lifts the limit.
 struct ThreadLimit::Impl {
+    explicit Impl(std::size_t threads)
+        : control(tbb::global_control::max_allowed_parallelism, threads) {}
     tbb::global_control control;
 };
 
 ThreadLimit::ThreadLimit(int threads)
-    : threads_(threads > 0 ? threads : tbb::info::default_concurrency()) {
-    impl_ = std::make_unique<Impl>(Impl{tbb::global_control(
-        tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads_))});
-}
+    : impl_(std::make_unique<Impl>(
+          static_cast<std::size_t>(threads > 0 ? threads : tbb::info::default_concurrency()))),
+      threads_(threads > 0 ? threads : tbb::info::default_concurrency()) {}
 
 ThreadLimit::~ThreadLimit() = default;
 

@@ -14,7 +14,9 @@ class DofMap {
 public:
     DofMap() = default;
     /// Numbers the nodes of the kept tets of `mesh` (the `active` nodes).
-    DofMap(const mesh::TetMesh& mesh, index_t node_count);
+    DofMap(const mesh::TetMesh& mesh, index_t node_count) { assign(mesh, node_count); }
+    /// The same, reusing this map's memory.
+    void assign(const mesh::TetMesh& mesh, index_t node_count);
 
     /// Number of unknowns per scalar field.
     [[nodiscard]] index_t size() const { return static_cast<index_t>(node_.size()); }

@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <utility>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
 #include "core/Stopwatch.hpp"
 #include "core/error.hpp"
@@ -16,76 +21,46 @@ namespace {
 
 using Field = std::vector<real>;
 
-real norm(const std::array<Field, 3>& v) {
-    real s = 0;
-    for (const auto& c : v)
-        for (real x : c) s += x * x;
-    return std::sqrt(s);
-}
-
 /// Element density: the mean over the element's moving nodes (DESIGN.md 4).
-std::vector<real> element_density(const model::ParticleCloud& cloud, const mesh::TetMesh& mesh,
-                                  const model::MaterialTable& materials) {
-    std::vector<real> rho(static_cast<std::size_t>(mesh.kept_count()));
+real element_density(const model::ParticleCloud& cloud, const Tet& t,
+                     const model::MaterialTable& materials) {
     const auto mat = cloud.material();
-    for (index_t k = 0; k < mesh.kept_count(); ++k) {
-        real r = 0;
-        int moving = 0;
-        for (index_t v : mesh.kept_tet(k))
-            if (!cloud.is_fixed(v)) {
-                r += materials[mat[v]].density;
-                ++moving;
-            }
-        rho[k] = r / moving;
-    }
-    return rho;
-}
-
-/// The pressure of the step's active nodes that did not take part in the last solve (not
-/// `solved`): the mean over their mesh neighbours that did, swept until every such node
-/// with a solved neighbour within a few edges has one. A wall node the flow has just reached
-/// would otherwise enter the incremental scheme with p^n = 0 under the water: its elements'
-/// gradient of p^n then drives the predictor, and the scheme spends the step undoing it.
-void carry_pressure_to_new_nodes(const model::ParticleCloud& cloud, const mesh::TetMesh& mesh,
-                                 const fem::P1Pattern& pattern, const fem::DofMap& dofs,
-                                 std::vector<real>& p) {
-    const index_t n = dofs.size();
-    std::vector<char> known(static_cast<std::size_t>(n));
-    index_t unknown = 0;
-    for (index_t eq = 0; eq < n; ++eq) {
-        known[eq] = cloud.has(dofs.node(eq), model::NodeFlag::solved);
-        unknown += known[eq] ? 0 : 1;
-    }
-    std::vector<real> sum(known.size());
-    std::vector<int> count(known.size());
-    for (int sweep = 0; sweep < 4 && unknown > 0; ++sweep) {
-        std::fill(sum.begin(), sum.end(), 0.0);
-        std::fill(count.begin(), count.end(), 0);
-        for (index_t k = 0; k < mesh.kept_count(); ++k) {
-            const auto& eqs = pattern.tet_equations(k);
-            for (int a = 0; a < 4; ++a) {
-                if (known[eqs[a]]) continue;
-                for (int b = 0; b < 4; ++b)
-                    if (known[eqs[b]]) {
-                        sum[eqs[a]] += p[eqs[b]];
-                        ++count[eqs[a]];
-                    }
-            }
+    real r = 0;
+    int moving = 0;
+    for (index_t v : t)
+        if (!cloud.is_fixed(v)) {
+            r += materials[mat[v]].density;
+            ++moving;
         }
-        for (index_t eq = 0; eq < n; ++eq)
-            if (!known[eq] && count[eq] > 0) {
-                p[eq] = sum[eq] / count[eq];
-                known[eq] = 1;
-                --unknown;
-            }
-    }
+    return r / moving;
 }
 
 /// After a solve: the active nodes carry its pressure, the others (isolated, unused wall
 /// nodes) do not.
 void mark_solved(model::ParticleCloud& cloud) {
-    for (index_t node = 0; node < cloud.size(); ++node)
+    parallel_for(cloud.size(), [&](index_t node) {
         cloud.set(node, model::NodeFlag::solved, cloud.has(node, model::NodeFlag::active));
+    });
+}
+
+/// |a|^2 and |a - b|^2 over the three components, summed in an order that does not depend on
+/// the thread count.
+std::pair<real, real> squared_norms(const std::array<Field, 3>& a, const std::array<Field, 3>& b) {
+    using Sums = std::pair<real, real>;
+    const auto n = static_cast<index_t>(a[0].size());
+    return tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<index_t>(0, n, 4096), Sums{0, 0},
+        [&](const tbb::blocked_range<index_t>& r, Sums s) {
+            for (int i = 0; i < 3; ++i)
+                for (index_t eq = r.begin(); eq != r.end(); ++eq) {
+                    s.first += a[i][eq] * a[i][eq];
+                    s.second += (a[i][eq] - b[i][eq]) * (a[i][eq] - b[i][eq]);
+                }
+            return s;
+        },
+        [](Sums x, Sums y) {
+            return Sums{x.first + y.first, x.second + y.second};
+        });
 }
 
 } // namespace
@@ -99,18 +74,20 @@ FractionalStep::FractionalStep(FractionalStepParams params, const model::Materia
 
 SolveReport FractionalStep::initial_pressure(model::ParticleCloud& cloud,
                                              const mesh::TetMesh& mesh) {
-    dofs_ = fem::DofMap(mesh, cloud.size());
+    dofs_.assign(mesh, cloud.size());
     pattern_.build(mesh, dofs_);
     const index_t n = dofs_.size();
     const auto x = cloud.position();
     std::vector<fem::TetGeometry> geometry(static_cast<std::size_t>(mesh.kept_count()));
-    const std::vector<real> rho = element_density(cloud, mesh, materials_);
-    for (index_t k = 0; k < mesh.kept_count(); ++k) {
+    std::vector<real> rho(geometry.size());
+    parallel_for(mesh.kept_count(), [&](index_t k) {
         const auto& t = mesh.kept_tet(k);
         geometry[k] = fem::tet_geometry(x[t[0]], x[t[1]], x[t[2]], x[t[3]]);
-    }
+        rho[k] = element_density(cloud, t, materials_);
+    });
+    fem::CsrMatrix& matrix = pressure_matrix_;
     pattern_.assemble_matrix(
-        matrix_, [&](index_t k) -> fem::Mat4 { return fem::laplacian(geometry[k]) / rho[k]; },
+        matrix, [&](index_t k) -> fem::Mat4 { return fem::laplacian(geometry[k]) / rho[k]; },
         mat_buffer_);
     std::vector<real> rhs(static_cast<std::size_t>(n)), p(rhs.size(), 0.0);
     pattern_.assemble_vector(
@@ -122,8 +99,8 @@ SolveReport FractionalStep::initial_pressure(model::ParticleCloud& cloud,
     std::vector<char> surface(rhs.size());
     for (index_t eq = 0; eq < n; ++eq)
         surface[eq] = cloud.has(dofs_.node(eq), model::NodeFlag::free_surface);
-    fem::apply_dirichlet(matrix_, rhs, surface, p);
-    pressure_solver_->setup(matrix_);
+    fem::apply_dirichlet(matrix, rhs, surface, p);
+    pressure_solver_->setup(matrix);
     const auto r = pressure_solver_->solve(rhs, p, params_.pressure);
     if (!r.converged)
         throw RuntimeFailure("initial pressure solve did not converge: " +
@@ -133,261 +110,332 @@ SolveReport FractionalStep::initial_pressure(model::ParticleCloud& cloud,
     return r;
 }
 
+/// The pressure of the step's active nodes that did not take part in the last solve (not
+/// `solved`): the mean over their mesh neighbours that did, swept until every such node
+/// with a solved neighbour within a few edges has one. A wall node the flow has just reached
+/// would otherwise enter the incremental scheme with p^n = 0 under the water: its elements'
+/// gradient of p^n then drives the predictor, and the scheme spends the step undoing it.
+void FractionalStep::carry_pressure_to_new_nodes(const model::ParticleCloud& cloud) {
+    const index_t n = dofs_.size();
+    known_.resize(static_cast<std::size_t>(n));
+    const index_t unknown_at_start = tbb::parallel_reduce(
+        tbb::blocked_range<index_t>(0, n, 4096), index_t{0},
+        [&](const tbb::blocked_range<index_t>& r, index_t u) {
+            for (index_t eq = r.begin(); eq != r.end(); ++eq) {
+                known_[eq] = cloud.has(dofs_.node(eq), model::NodeFlag::solved);
+                u += known_[eq] ? 0 : 1;
+            }
+            return u;
+        },
+        std::plus<>());
+    carry_sum_.resize(known_.size());
+    carry_count_.resize(known_.size());
+    index_t unknown = unknown_at_start;
+    for (int sweep = 0; sweep < 4 && unknown > 0; ++sweep) {
+        // Sums over the known neighbours, each counted once per tet they share with the node.
+        parallel_for(n, [&](index_t eq) {
+            carry_sum_[eq] = 0;
+            carry_count_[eq] = 0;
+            if (known_[eq]) return;
+            for (index_t slot : pattern_.row_slots(eq))
+                for (index_t other : pattern_.tet_equations(slot / 4))
+                    if (known_[other]) {
+                        carry_sum_[eq] += p_[other];
+                        ++carry_count_[eq];
+                    }
+        });
+        unknown = tbb::parallel_reduce(
+            tbb::blocked_range<index_t>(0, n, 4096), index_t{0},
+            [&](const tbb::blocked_range<index_t>& r, index_t u) {
+                for (index_t eq = r.begin(); eq != r.end(); ++eq) {
+                    if (known_[eq]) continue;
+                    if (carry_count_[eq] > 0) {
+                        p_[eq] = carry_sum_[eq] / carry_count_[eq];
+                        known_[eq] = 1;
+                    } else {
+                        ++u;
+                    }
+                }
+                return u;
+            },
+            std::plus<>());
+    }
+}
+
 StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetMesh& mesh) {
     StepReport report;
     Stopwatch clock;
     const real dt = params_.dt;
-    dofs_ = fem::DofMap(mesh, cloud.size());
-    pattern_.build(mesh, dofs_);
+    const Vec3 gravity = params_.gravity;
+    dofs_.assign(mesh, cloud.size());
+    pattern_.build(mesh, dofs_, fem::P1Pattern::TetOrder::by_equation);
     const index_t n = dofs_.size();
-    const index_t ntets = mesh.kept_count();
+    const index_t ntets = pattern_.tets();
+    const auto nn = static_cast<std::size_t>(n);
     const auto x0 = cloud.position();
     const auto mat = cloud.material();
-
-    const std::vector<real> rho = element_density(cloud, mesh, materials_);
-    std::vector<real> mu(rho.size());
+    const bool stabilised = params_.incremental && params_.stabilisation > 0;
 
     // Unknowns: velocity components and pressure of the active nodes.
-    std::array<Field, 3> v_old, v_iter, v_pred;
-    Field p(static_cast<std::size_t>(n)), mass(p.size());
-    std::vector<char> wall(p.size(), 0), free_surface(p.size(), 0);
-    std::array<Field, 3> wall_velocity;
-    for (int i = 0; i < 3; ++i) {
-        v_old[i].resize(p.size());
-        wall_velocity[i].assign(p.size(), 0.0);
-    }
-    for (index_t eq = 0; eq < n; ++eq) {
+    for (Fields* f :
+         {&v_old_, &v_iter_, &v_pred_, &v_new_, &wall_velocity_, &projection_, &momentum_rhs_})
+        for (auto& c : *f) c.resize(nn);
+    for (Field* f : {&p_, &p_old_, &dp_, &mass_, &pressure_rhs_, &surface_increment_})
+        f->resize(nn);
+    wall_.resize(nn);
+    free_surface_.resize(nn);
+    parallel_for(n, [&](index_t eq) {
         const index_t node = dofs_.node(eq);
-        for (int i = 0; i < 3; ++i) v_old[i][eq] = cloud.velocity()[node][i];
-        p[eq] = cloud.pressure()[node];
-        wall[eq] = cloud.is_fixed(node);
-        free_surface[eq] = cloud.has(node, model::NodeFlag::free_surface);
-        if (cloud.has(node, model::NodeFlag::wall) && cloud.boundary()[node] >= 0)
-            for (int i = 0; i < 3; ++i)
-                wall_velocity[i][eq] = walls_[cloud.boundary()[node]].velocity[i];
-    }
-    v_iter = v_old;
-    carry_pressure_to_new_nodes(cloud, mesh, pattern_, dofs_, p);
-
-    std::vector<Vec3> x(x0.begin(), x0.end());
-    std::vector<fem::TetGeometry> geometry(static_cast<std::size_t>(ntets));
-    const auto tet_velocity = [&](index_t k, const std::array<Field, 3>& v) {
-        fem::ElementVector u;
-        const auto& eqs = pattern_.tet_equations(k);
-        for (int a = 0; a < 4; ++a)
-            for (int i = 0; i < 3; ++i) u[3 * a + i] = v[i][eqs[a]];
-        return u;
-    };
-    Field rhs(p.size()), scratch(p.size());
-    std::array<Field, 3> coupling, projection;
-    for (auto& c : projection) c.resize(p.size());
-    std::vector<real> tau(rho.size(), 0.0);
-    std::vector<fem::ElementVector> forces(rho.size()); // lagged viscous coupling, per element
-    std::vector<Vec3> grad_p_old(rho.size(), Vec3::Zero());
-
-    // (D^T q)_(b,i) = integral q dN_b/dx_i = |V|/4 dN_b/dx_i sum_a q_a: the pressure force.
-    const auto pressure_force = [&](const Field& q, int i, Field& out) {
-        pattern_.assemble_vector(
-            out,
-            [&](index_t k) -> fem::Vec4 {
-                const auto& eqs = pattern_.tet_equations(k);
-                real sum = 0;
-                for (int a = 0; a < 4; ++a) sum += q[eqs[a]];
-                return fem::Vec4(0.25 * fem::measure(geometry[k]) * sum * geometry[k].grad.col(i));
-            },
-            vec_buffer_);
-    };
-    Field dp(p.size());
+        for (int i = 0; i < 3; ++i) v_old_[i][eq] = v_iter_[i][eq] = cloud.velocity()[node][i];
+        p_[eq] = cloud.pressure()[node];
+        wall_[eq] = cloud.is_fixed(node);
+        free_surface_[eq] = cloud.has(node, model::NodeFlag::free_surface);
+        const bool moving_wall =
+            cloud.has(node, model::NodeFlag::wall) && cloud.boundary()[node] >= 0;
+        for (int i = 0; i < 3; ++i)
+            wall_velocity_[i][eq] = moving_wall ? walls_[cloud.boundary()[node]].velocity[i] : 0.0;
+    });
+    carry_pressure_to_new_nodes(cloud);
     // Non-incremental (DESIGN.md 4, seed 4.50-4.52): the predictor sees no pressure and the
     // pressure is solved afresh, which gives P1/P1 its O(dt) pressure stabilisation. The
-    // incremental variant keeps p^n in the predictor.
-    const Field p_old = params_.incremental ? p : Field(p.size(), 0.0);
+    // incremental variant keeps p^n in the predictor. p = 0 on the free surface: the
+    // increment takes a node that was inside at the last step (p^n > 0) and is on the surface
+    // now back to zero.
+    parallel_for(n, [&](index_t eq) {
+        p_old_[eq] = params_.incremental ? p_[eq] : 0.0;
+        surface_increment_[eq] = -p_old_[eq];
+    });
+
+    tet_material_.resize(static_cast<std::size_t>(ntets));
+    tet_.resize(tet_material_.size());
+    loads_.resize(tet_material_.size());
+    pressure_load_.resize(tet_material_.size());
+    dp_sum_.resize(tet_material_.size());
+    parallel_for(ntets, [&](index_t k) {
+        const Tet& t = mesh.kept_tet(pattern_.kept_index(k));
+        for (int a = 0; a < 4; ++a) tet_material_[k][a] = cloud.is_fixed(t[a]) ? -1 : mat[t[a]];
+        tet_[k].rho = element_density(cloud, t, materials_);
+        real sum = 0;
+        for (index_t eq : pattern_.tet_equations(k)) sum += p_old_[eq];
+        loads_[k].p_old_sum = sum;
+    });
+    node_.resize(nn);
+    node_load_.resize(nn);
+    report.assembly_seconds += clock.seconds();
 
     for (int it = 1; it <= params_.picard_max; ++it) {
         clock.restart();
         // Mesh moved inside the iteration: the geometry at x^n + dt v^k (seed 4.58-4.59).
-        for (index_t node = 0; node < cloud.size(); ++node) {
-            const index_t eq = dofs_.equation(node);
-            x[node] = x0[node];
-            if (eq != invalid_index && !wall[eq])
-                for (int i = 0; i < 3; ++i) x[node][i] += dt * v_iter[i][eq];
-        }
-        parallel_for(ntets, [&](index_t k) {
-            const auto& t = mesh.kept_tet(k);
-            geometry[k] = fem::tet_geometry(x[t[0]], x[t[1]], x[t[2]], x[t[3]]);
+        parallel_for(n, [&](index_t eq) {
+            const index_t node = dofs_.node(eq);
+            NodeState& q = node_[eq];
+            q.x = x0[node];
+            for (int i = 0; i < 3; ++i) {
+                if (!wall_[eq]) q.x[i] += dt * v_iter_[i][eq];
+                q.v[i] = v_iter_[i][eq];
+            }
+            q.p = p_[eq];
+            q.p_old = p_old_[eq];
         });
-        // Element viscosity from the previous iterate (seed 4.58-4.59): the mean over the
-        // element's moving nodes of each node's law at the element's strain rate and mean
-        // pressure (DESIGN.md 4).
+        // Per element: geometry; viscosity from the previous iterate (seed 4.58-4.59), the mean
+        // over the element's moving nodes of each node's law at the element's strain rate and
+        // mean pressure (DESIGN.md 4); the velocity gradient of the lagged i != j viscous
+        // coupling; for the pressure stabilisation of the incremental form, tau and grad p^n.
         parallel_for(ntets, [&](index_t k) {
-            const fem::Mat3 d = fem::strain_rate(geometry[k], tet_velocity(k, v_iter));
             const auto& eqs = pattern_.tet_equations(k);
-            const real p_e = 0.25 * (p[eqs[0]] + p[eqs[1]] + p[eqs[2]] + p[eqs[3]]);
+            const std::array<const NodeState*, 4> q{&node_[eqs[0]], &node_[eqs[1]], &node_[eqs[2]],
+                                                    &node_[eqs[3]]};
+            TetState& e = tet_[k];
+            e.geometry = fem::tet_geometry(q[0]->x, q[1]->x, q[2]->x, q[3]->x);
+            fem::ElementVector u;
+            for (int a = 0; a < 4; ++a) u.segment<3>(3 * a) = q[a]->v;
+            fem::Mat3 h = fem::velocity_gradient(e.geometry, u);
+            const fem::Mat3 d = 0.5 * (h + h.transpose());
+            const real p_e = 0.25 * (q[0]->p + q[1]->p + q[2]->p + q[3]->p);
             real m = 0;
             int moving = 0;
-            for (index_t v : mesh.kept_tet(k))
-                if (!cloud.is_fixed(v)) {
-                    m += model::effective_viscosity(materials_[mat[v]], params_.regularisation,
+            for (index_t material : tet_material_[k])
+                if (material >= 0) {
+                    m += model::effective_viscosity(materials_[material], params_.regularisation,
                                                     d.squaredNorm(), p_e);
                     ++moving;
                 }
-            mu[k] = m / moving;
-        });
-        // Pressure stabilisation (incremental form): per element tau and grad p^n, per node the
-        // projection pi of grad p^n (volume-weighted mean of the element gradients).
-        const bool stabilised = params_.incremental && params_.stabilisation > 0;
-        if (stabilised) {
-            parallel_for(ntets, [&](index_t k) {
-                const auto& eqs = pattern_.tet_equations(k);
-                const real vol = fem::measure(geometry[k]);
+            e.mu = m / moving;
+            h.diagonal().setZero();
+            loads_[k].coupling_gradient = h;
+            if (stabilised) {
+                const real vol = fem::measure(e.geometry);
                 const real he = std::cbrt(6.0 * std::sqrt(2.0) * vol);
                 Vec3 vbar = Vec3::Zero();
                 fem::Vec4 pe;
                 for (int a = 0; a < 4; ++a) {
-                    for (int i = 0; i < 3; ++i) vbar[i] += 0.25 * v_iter[i][eqs[a]];
-                    pe[a] = p_old[eqs[a]];
+                    for (int i = 0; i < 3; ++i) vbar[i] += 0.25 * q[a]->v[i];
+                    pe[a] = q[a]->p_old;
                 }
-                tau[k] = 1.0 / (params_.stabilisation * rho[k] / dt + 4.0 * mu[k] / (he * he) +
-                                2.0 * rho[k] * vbar.norm() / he);
-                grad_p_old[k] = geometry[k].grad.transpose() * pe;
-            });
-            pattern_.assemble_vector(
-                scratch,
-                [&](index_t k) -> fem::Vec4 {
-                    return fem::Vec4::Constant(0.25 * fem::measure(geometry[k]));
-                },
-                vec_buffer_);
-            for (int i = 0; i < 3; ++i) {
-                pattern_.assemble_vector(
-                    projection[i],
-                    [&](index_t k) -> fem::Vec4 {
-                        return fem::Vec4::Constant(0.25 * fem::measure(geometry[k]) *
-                                                   grad_p_old[k][i]);
-                    },
-                    vec_buffer_);
-                for (index_t eq = 0; eq < n; ++eq) projection[i][eq] /= scratch[eq];
+                e.tau = 1.0 / (params_.stabilisation * e.rho / dt + 4.0 * e.mu / (he * he) +
+                               2.0 * e.rho * vbar.norm() / he);
+                loads_[k].grad_p_old = e.geometry.grad.transpose() * pe;
+            } else {
+                e.tau = 0;
+                loads_[k].grad_p_old.setZero();
             }
-        }
-        pattern_.assemble_vector(
-            mass,
-            [&](index_t k) -> fem::Vec4 {
-                return fem::Vec4::Constant(fem::lumped_mass(geometry[k], rho[k]));
+        });
+        // One pass over the rows for
+        // - the three scalar momentum matrices M/dt + K_ii (the i != j coupling lagged) and the
+        //   pressure matrix (1/rho + tau/dt) L;
+        // - per node, the volume and the projection pi of grad p^n (volume-weighted mean of the
+        //   element gradients), the lumped mass, and the right-hand sides of the momentum
+        //   predictor, M (v^n / dt + g) - (lagged coupling) + D^T p^n, with
+        //   (D^T q)_(b,i) = integral q dN_b/dx_i = |V|/4 dN_b/dx_i sum_a q_a;
+        // - the wall velocity of the momentum systems, eliminated row by row.
+        using Terms = fem::P1Pattern::RowTerms<4, 11>;
+        pattern_.assemble_rows<4, 11>(
+            {&momentum_matrix_[0], &momentum_matrix_[1], &momentum_matrix_[2], &pressure_matrix_},
+            [&](index_t k, index_t a) -> Terms {
+                const TetState& e = tet_[k];
+                const TetLoads& l = loads_[k];
+                const auto& g = e.geometry.grad;
+                const real vol = fem::measure(e.geometry);
+                const real c = e.mu * vol;
+                const real pressure = 1.0 / e.rho + e.tau / dt;
+                Terms t;
+                for (int b = 0; b < 4; ++b) {
+                    const real lap = g(a, 0) * g(b, 0) + g(a, 1) * g(b, 1) + g(a, 2) * g(b, 2);
+                    for (int i = 0; i < 3; ++i) t.matrix(i, b) = c * (lap + g(a, i) * g(b, i));
+                    t.matrix(3, b) = (vol * lap) * pressure;
+                }
+                const real mass = fem::lumped_mass(e.geometry, e.rho);
+                for (int i = 0; i < 3; ++i) t.matrix(i, a) += mass / dt;
+                t.vector[0] = 0.25 * vol;
+                for (int i = 0; i < 3; ++i) t.vector[1 + i] = 0.25 * vol * l.grad_p_old[i];
+                t.vector[4] = mass;
+                for (int i = 0; i < 3; ++i)
+                    t.vector[5 + i] = c * (g(a, 0) * l.coupling_gradient(0, i) +
+                                           g(a, 1) * l.coupling_gradient(1, i) +
+                                           g(a, 2) * l.coupling_gradient(2, i));
+                const real q = 0.25 * vol * l.p_old_sum;
+                for (int i = 0; i < 3; ++i) t.vector[8 + i] = q * g(a, i);
+                return t;
             },
-            vec_buffer_);
-        for (int i = 0; i < 3; ++i) coupling[i].assign(p.size(), 0.0);
-        {
-            // Lagged i != j viscous coupling, from the current iterate.
-            parallel_for(ntets, [&](index_t k) {
-                forces[k] =
-                    fem::viscous_coupling_force(geometry[k], mu[k], tet_velocity(k, v_iter));
+            [&](index_t eq, const Eigen::Matrix<real, 11, 1>& s) {
+                for (int i = 0; i < 3; ++i) projection_[i][eq] = s[1 + i] / s[0];
+                mass_[eq] = s[4];
+                for (int i = 0; i < 3; ++i) {
+                    momentum_rhs_[i][eq] =
+                        s[4] * (v_old_[i][eq] / dt + gravity[i]) - s[5 + i] + s[8 + i];
+                    fem::apply_dirichlet_row(momentum_matrix_[i], eq, momentum_rhs_[i], wall_,
+                                             wall_velocity_[i]);
+                }
             });
-            for (int i = 0; i < 3; ++i)
-                pattern_.assemble_vector(
-                    coupling[i],
-                    [&](index_t k) -> fem::Vec4 {
-                        fem::Vec4 f;
-                        for (int a = 0; a < 4; ++a) f[a] = forces[k][3 * a + i];
-                        return f;
-                    },
-                    vec_buffer_);
-        }
         report.assembly_seconds += clock.seconds();
 
-        // Momentum predictor, one scalar system per component.
+        // Momentum predictor, one scalar system per component, from the last iterate.
+        clock.restart();
         for (int i = 0; i < 3; ++i) {
-            clock.restart();
-            pattern_.assemble_matrix(
-                matrix_,
-                [&](index_t k) -> fem::Mat4 {
-                    fem::Mat4 a = fem::viscous_diagonal_blocks(geometry[k], mu[k])[i];
-                    a.diagonal().array() += fem::lumped_mass(geometry[k], rho[k]) / dt;
-                    return a;
-                },
-                mat_buffer_);
-            pressure_force(p_old, i, scratch);
-            for (index_t eq = 0; eq < n; ++eq)
-                rhs[eq] = mass[eq] * (v_old[i][eq] / dt + params_.gravity[i]) - coupling[i][eq] +
-                          scratch[eq];
-            fem::apply_dirichlet(matrix_, rhs, wall, wall_velocity[i]);
-            report.assembly_seconds += clock.seconds();
-            clock.restart();
-            v_pred[i] = v_iter[i];
-            momentum_solver_->setup(matrix_);
-            const auto r = momentum_solver_->solve(rhs, v_pred[i], params_.momentum);
+            v_pred_[i] = v_iter_[i];
+            momentum_solver_->setup(momentum_matrix_[i]);
+            const auto r = momentum_solver_->solve(momentum_rhs_[i], v_pred_[i], params_.momentum);
             if (!r.converged)
                 throw RuntimeFailure("momentum solve did not converge (component " +
                                      std::to_string(i) + ")");
             report.momentum_iterations += r.iterations;
-            report.solve_seconds += clock.seconds();
         }
+        report.momentum_seconds += clock.seconds();
+        report.solve_seconds += clock.seconds();
 
         // Pressure: (1/rho + tau/dt) L dp = -D v~ / dt - (tau/dt) (L p^n - D_w pi), p = 0 on
         // the free surface. The tau term is the stabilisation of the incremental form: it
         // vanishes for a pressure whose gradient is continuous (a linear one, hydrostatic
         // included), so it does not disturb the state it is meant to keep.
         clock.restart();
-        pattern_.assemble_matrix(
-            matrix_,
-            [&](index_t k) -> fem::Mat4 {
-                return fem::laplacian(geometry[k]) * (1.0 / rho[k] + tau[k] / dt);
+        parallel_for(n, [&](index_t eq) {
+            for (int i = 0; i < 3; ++i) {
+                node_load_[eq].v[i] = v_pred_[i][eq];
+                node_load_[eq].pi[i] = projection_[i][eq];
+            }
+        });
+        parallel_for(ntets, [&](index_t k) {
+            const auto& eqs = pattern_.tet_equations(k);
+            const std::array<const NodeLoad*, 4> q{&node_load_[eqs[0]], &node_load_[eqs[1]],
+                                                   &node_load_[eqs[2]], &node_load_[eqs[3]]};
+            const TetState& e = tet_[k];
+            PressureLoad& l = pressure_load_[k];
+            const real vol = fem::measure(e.geometry);
+            fem::ElementVector u;
+            for (int a = 0; a < 4; ++a) u.segment<3>(3 * a) = q[a]->v;
+            l.divergence = -0.25 * fem::integral_divergence(e.geometry, u) / dt;
+            if (stabilised) {
+                Vec3 pi = Vec3::Zero();
+                for (int a = 0; a < 4; ++a)
+                    for (int i = 0; i < 3; ++i) pi[i] += 0.25 * q[a]->pi[i];
+                l.stabilisation = e.tau / dt * vol;
+                l.gradient_jump = loads_[k].grad_p_old - pi;
+            } else {
+                l.stabilisation = 0;
+                l.gradient_jump.setZero();
+            }
+        });
+        pattern_.gather_rows(
+            [&](index_t k, index_t a) -> Eigen::Matrix<real, 1, 1> {
+                const PressureLoad& l = pressure_load_[k];
+                const auto& g = tet_[k].geometry.grad;
+                return Eigen::Matrix<real, 1, 1>(l.divergence -
+                                                 l.stabilisation * (g(a, 0) * l.gradient_jump[0] +
+                                                                    g(a, 1) * l.gradient_jump[1] +
+                                                                    g(a, 2) * l.gradient_jump[2]));
             },
-            mat_buffer_);
-        pattern_.assemble_vector(
-            rhs,
-            [&](index_t k) -> fem::Vec4 {
-                const fem::Vec4 div = fem::divergence(geometry[k]) * tet_velocity(k, v_pred);
-                fem::Vec4 r = -div / dt;
-                if (stabilised) {
-                    const auto& eqs = pattern_.tet_equations(k);
-                    Vec3 pi = Vec3::Zero();
-                    for (int a = 0; a < 4; ++a)
-                        for (int i = 0; i < 3; ++i) pi[i] += 0.25 * projection[i][eqs[a]];
-                    r -= (tau[k] / dt * fem::measure(geometry[k])) *
-                         (geometry[k].grad * (grad_p_old[k] - pi));
-                }
-                return r;
-            },
-            vec_buffer_);
-        // p = 0 on the free surface: the increment takes a node that was inside at the last
-        // step (p^n > 0) and is on the surface now back to zero.
-        Field surface_increment(p.size());
-        for (index_t eq = 0; eq < n; ++eq) surface_increment[eq] = -p_old[eq];
-        fem::apply_dirichlet(matrix_, rhs, free_surface, surface_increment);
+            [&](index_t eq, const Eigen::Matrix<real, 1, 1>& s) {
+                pressure_rhs_[eq] = s[0];
+                fem::apply_dirichlet_row(pressure_matrix_, eq, pressure_rhs_, free_surface_,
+                                         surface_increment_);
+            });
         report.assembly_seconds += clock.seconds();
         clock.restart();
         // A new hierarchy/preconditioner per step; later Picard iterations change the matrix
         // only through the geometry and keep it (update()).
         if (it == 1)
-            pressure_solver_->setup(matrix_);
+            pressure_solver_->setup(pressure_matrix_);
         else
-            pressure_solver_->update(matrix_);
-        for (index_t eq = 0; eq < n; ++eq) dp[eq] = free_surface[eq] ? -p_old[eq] : 0.0;
-        const auto r = pressure_solver_->solve(rhs, dp, params_.pressure);
-        for (index_t eq = 0; eq < n; ++eq) p[eq] = p_old[eq] + dp[eq];
+            pressure_solver_->update(pressure_matrix_);
+        // The first iteration starts from dp = 0, the later ones from the last iterate's dp.
+        parallel_for(n, [&](index_t eq) {
+            if (it == 1 || free_surface_[eq]) dp_[eq] = free_surface_[eq] ? -p_old_[eq] : 0.0;
+        });
+        const auto r = pressure_solver_->solve(pressure_rhs_, dp_, params_.pressure);
+        parallel_for(n, [&](index_t eq) { p_[eq] = p_old_[eq] + dp_[eq]; });
         if (!r.converged)
             throw RuntimeFailure(
                 "pressure solve did not converge: " + std::to_string(r.iterations) +
                 " iterations, residual " + std::to_string(r.relative_residual));
         report.pressure_iterations += r.iterations;
+        report.pressure_setup_seconds += r.setup_seconds;
         report.solve_seconds += clock.seconds();
 
-        // Correction v = v~ + dt M^-1 D^T p on the moving nodes.
+        // Correction v = v~ + dt M^-1 D^T dp on the moving nodes.
         clock.restart();
-        std::array<Field, 3> v_new = v_pred;
-        for (int i = 0; i < 3; ++i) {
-            pressure_force(dp, i, scratch);
-            for (index_t eq = 0; eq < n; ++eq)
-                if (!wall[eq]) v_new[i][eq] += dt * scratch[eq] / mass[eq];
-        }
+        parallel_for(ntets, [&](index_t k) {
+            const auto& eqs = pattern_.tet_equations(k);
+            real sum = 0;
+            for (int a = 0; a < 4; ++a) sum += dp_[eqs[a]];
+            dp_sum_[k] = sum;
+        });
+        pattern_.gather_rows(
+            [&](index_t k, index_t a) -> Vec3 {
+                const fem::TetGeometry& g = tet_[k].geometry;
+                const real q = 0.25 * fem::measure(g) * dp_sum_[k];
+                return Vec3(q * g.grad(a, 0), q * g.grad(a, 1), q * g.grad(a, 2));
+            },
+            [&](index_t eq, const Vec3& f) {
+                for (int i = 0; i < 3; ++i)
+                    v_new_[i][eq] =
+                        wall_[eq] ? v_pred_[i][eq] : v_pred_[i][eq] + dt * f[i] / mass_[eq];
+            });
         report.assembly_seconds += clock.seconds();
 
-        std::array<Field, 3> diff = v_new;
-        for (int i = 0; i < 3; ++i)
-            for (index_t eq = 0; eq < n; ++eq) diff[i][eq] -= v_iter[i][eq];
-        const real vn = norm(v_new);
-        report.picard_change = vn > 0 ? norm(diff) / vn : 0;
+        const auto [vn2, diff2] = squared_norms(v_new_, v_iter_);
+        report.picard_change = vn2 > 0 ? std::sqrt(diff2) / std::sqrt(vn2) : 0;
         report.picard_iterations = it;
-        v_iter = std::move(v_new);
+        std::swap(v_iter_, v_new_);
         if (report.picard_change <= params_.picard_tol) {
             report.picard_converged = true;
             break;
@@ -396,23 +444,30 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
 
     // Write back, then move: active moving nodes with their velocity, isolated ones in free
     // flight under gravity. Fixed nodes stay (Eulerian basal nodes, fixed walls).
-    for (index_t eq = 0; eq < n; ++eq) {
+    parallel_for(n, [&](index_t eq) {
         const index_t node = dofs_.node(eq);
-        for (int i = 0; i < 3; ++i) cloud.velocity()[node][i] = v_iter[i][eq];
-        cloud.pressure()[node] = p[eq];
-    }
+        for (int i = 0; i < 3; ++i) cloud.velocity()[node][i] = v_iter_[i][eq];
+        cloud.pressure()[node] = p_[eq];
+    });
     mark_solved(cloud);
-    for (index_t node = 0; node < cloud.size(); ++node) {
-        if (cloud.is_fixed(node)) continue;
-        if (dofs_.equation(node) == invalid_index) {
-            cloud.velocity()[node] += dt * params_.gravity;
-            cloud.pressure()[node] = 0;
-        }
-        cloud.position()[node] += dt * cloud.velocity()[node];
-        // Back in front of the wall, a tenth of a spacing off its nodes.
-        if (solids_.push_out(cloud.position()[node], cloud.velocity()[node], 0.1 * mesh.h))
-            ++report.pushed_out_of_walls;
-    }
+    // Solids::push_out is const and keeps no state: nodes may be pushed out in parallel.
+    report.pushed_out_of_walls = tbb::parallel_reduce(
+        tbb::blocked_range<index_t>(0, cloud.size(), 2048), index_t{0},
+        [&](const tbb::blocked_range<index_t>& r, index_t pushed) {
+            for (index_t node = r.begin(); node != r.end(); ++node) {
+                if (cloud.is_fixed(node)) continue;
+                if (dofs_.equation(node) == invalid_index) {
+                    cloud.velocity()[node] += dt * gravity;
+                    cloud.pressure()[node] = 0;
+                }
+                cloud.position()[node] += dt * cloud.velocity()[node];
+                // Back in front of the wall, a tenth of a spacing off its nodes.
+                if (solids_.push_out(cloud.position()[node], cloud.velocity()[node], 0.1 * mesh.h))
+                    ++pushed;
+            }
+            return pushed;
+        },
+        std::plus<>());
     return report;
 }
 

@@ -10,6 +10,7 @@
 // Laplacian weighted by 1/rho, B the body force. Wall nodes carry the wall's velocity
 // (no-slip). Element density and viscosity on mixed elements are the means over the
 // element's moving nodes.
+#include <array>
 #include <memory>
 #include <span>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "fem/CsrMatrix.hpp"
 #include "fem/DofMap.hpp"
 #include "fem/P1Pattern.hpp"
+#include "fem/tet_kernels.hpp"
 #include "mesh/TetMesh.hpp"
 #include "model/Material.hpp"
 #include "model/ParticleCloud.hpp"
@@ -53,8 +55,10 @@ struct StepReport {
     int momentum_iterations = 0;
     int pressure_iterations = 0;
     double assembly_seconds = 0;
-    double solve_seconds = 0;
-    index_t pushed_out_of_walls = 0; ///< particles put back onto a wall after the move
+    double solve_seconds = 0;          ///< all linear solves, setups included
+    double momentum_seconds = 0;       ///< of which the momentum systems
+    double pressure_setup_seconds = 0; ///< of which the pressure preconditioner setups
+    index_t pushed_out_of_walls = 0;   ///< particles put back onto a wall after the move
 };
 
 class FractionalStep {
@@ -79,6 +83,40 @@ public:
     SolveReport initial_pressure(model::ParticleCloud& cloud, const mesh::TetMesh& mesh);
 
 private:
+    using Field = std::vector<real>;
+    using Fields = std::array<Field, 3>;
+    /// Per-tet state of a Picard iteration, in the pattern's tet order.
+    struct TetState {
+        fem::TetGeometry geometry; ///< at the iteration's positions
+        real rho = 0;              ///< element density
+        real mu = 0;               ///< element viscosity
+        real tau = 0;              ///< pressure stabilisation
+    };
+    /// Per-tet terms of the right-hand sides, in the pattern's tet order.
+    struct TetLoads {
+        fem::Mat3 coupling_gradient; ///< grad v^k without its diagonal (lagged coupling)
+        Vec3 grad_p_old;             ///< grad p^n
+        real p_old_sum = 0;          ///< sum of p^n over the vertices
+    };
+    /// Per equation, what the element passes read of the tet's vertices, side by side.
+    struct alignas(64) NodeState {
+        Vec3 x;         ///< position of the iteration, x^n + dt v^k
+        Vec3 v;         ///< v^k
+        real p = 0;     ///< p^k
+        real p_old = 0; ///< p^n (0 in the non-incremental form)
+    };
+    struct NodeLoad {
+        Vec3 v;  ///< predicted velocity
+        Vec3 pi; ///< projection of grad p^n
+    };
+    struct PressureLoad {
+        real divergence = 0;    ///< -integral(div v~) / (4 dt)
+        real stabilisation = 0; ///< tau |V| / dt
+        Vec3 gradient_jump;     ///< grad p^n - the mean projection over the vertices
+    };
+
+    void carry_pressure_to_new_nodes(const model::ParticleCloud& cloud);
+
     FractionalStepParams params_;
     const model::MaterialTable& materials_;
     std::vector<model::Wall> walls_;
@@ -87,9 +125,23 @@ private:
     std::unique_ptr<LinearSolver> pressure_solver_;
     fem::DofMap dofs_;
     fem::P1Pattern pattern_;
-    fem::CsrMatrix matrix_;
+    std::array<fem::CsrMatrix, 3> momentum_matrix_;
+    fem::CsrMatrix pressure_matrix_;
     std::vector<fem::Mat4> mat_buffer_;
     std::vector<fem::Vec4> vec_buffer_;
+    // Work arrays of advance(), kept from step to step (no new pages once they are large
+    // enough).
+    std::vector<NodeState> node_;
+    std::vector<NodeLoad> node_load_;
+    std::vector<std::array<index_t, 4>> tet_material_; ///< of the vertices; -1: fixed vertex
+    std::vector<TetState> tet_;
+    std::vector<TetLoads> loads_;
+    std::vector<PressureLoad> pressure_load_;
+    std::vector<real> dp_sum_;
+    Fields v_old_, v_iter_, v_pred_, v_new_, wall_velocity_, projection_, momentum_rhs_;
+    Field p_, p_old_, dp_, mass_, pressure_rhs_, surface_increment_, carry_sum_;
+    std::vector<int> carry_count_;
+    std::vector<char> wall_, free_surface_, known_;
 };
 
 } // namespace frana::solve
