@@ -43,4 +43,8 @@ target_include_directories(frana_verification_tests PRIVATE ${CMAKE_CURRENT_SOUR
 target_link_libraries(frana_verification_tests PRIVATE frana_lib GTest::gtest_main)
 target_compile_definitions(frana_verification_tests PRIVATE
   FRANA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FRANA_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
-gtest_discover_tests(frana_verification_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
+# Suites named *Nightly run longer than the normal suite allows: label `nightly` instead.
+gtest_discover_tests(frana_verification_tests TEST_FILTER "-*Nightly.*"
+                     PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(frana_verification_tests TEST_FILTER "*Nightly.*"
+                     PROPERTIES LABELS nightly TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
