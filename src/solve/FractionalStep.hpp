@@ -45,7 +45,10 @@ struct FractionalStepParams {
     /// within 2 % and its wall pressure smoother than without (docs/solver-notes.md).
     real stabilisation = 10.0;
     SolveControls momentum{1e-8, 5000};
-    SolveControls pressure{1e-8, 5000};
+    /// 1e-6 of the right-hand side (the divergence of the predicted velocity): the state of
+    /// bench_step's dam break after 10 steps agrees with 1e-8's to 9 digits (mean |v|, p, z),
+    /// with 46 pressure iterations per step instead of 67 (1e-5: 36, differences at 1e-8).
+    SolveControls pressure{1e-6, 5000};
 };
 
 struct StepReport {
