@@ -1,5 +1,9 @@
 #include "gis/crs.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
 #include <cpl_conv.h>
 #include <gdal_version.h>
 #include <ogr_spatialref.h>
@@ -8,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "gis/gdal_support.hpp"
 
 namespace frana::gis {
 
@@ -35,6 +40,34 @@ std::string crs_to_wkt(const std::string& user_crs, const std::string& key) {
 bool is_projected_metric(const std::string& user_crs) {
     OGRSpatialReference srs = parse(user_crs, "crs");
     return srs.IsProjected() && srs.GetLinearUnits() == 1.0;
+}
+
+int utm_epsg(double lon, double lat) {
+    const int zone = std::clamp(static_cast<int>(std::floor((lon + 180.0) / 6.0)) + 1, 1, 60);
+    return (lat >= 0 ? 32600 : 32700) + zone;
+}
+
+std::string utm_wkt(double lon, double lat) {
+    return crs_to_wkt(fmt::format("EPSG:{}", utm_epsg(lon, lat)));
+}
+
+std::string crs_name(const std::string& crs) {
+    const OGRSpatialReference srs = parse(crs, "crs");
+    const char* name = srs.GetName();
+    return name != nullptr ? name : "unnamed CRS";
+}
+
+std::array<double, 2> lonlat_to(const std::string& crs, double lon, double lat,
+                                const std::string& key) {
+    const detail::QuietGdal quiet;
+    std::array<double, 2> p{lon, lat};
+    try {
+        const detail::Transform ct = detail::transform(detail::lonlat_srs(), detail::srs_from(crs));
+        if (ct->Transform(1, &p[0], &p[1])) return p;
+    } catch (const std::runtime_error&) {
+    }
+    throw_input_error(
+        "", key, fmt::format("cannot transform lon/lat ({}, {}) to the working CRS", lon, lat));
 }
 
 std::string library_versions() {

@@ -4,9 +4,10 @@ include(GoogleTest)
 file(GLOB_RECURSE FRANA_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(frana_unit_tests ${FRANA_UNIT_TESTS})
 target_include_directories(frana_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# The io tests read and corrupt HDF5 files directly, as src/io does.
+# The io tests read and corrupt HDF5 files directly, as src/io does; the gis tests make their
+# rasters and vector files with GDAL, as gis/ reads them.
 target_link_libraries(frana_unit_tests PRIVATE frana_lib frana_gis frana_post GTest::gtest_main
-                      nlohmann_json::nlohmann_json frana_hdf5)
+                      nlohmann_json::nlohmann_json frana_hdf5 GDAL::GDAL)
 target_compile_definitions(frana_unit_tests PRIVATE
   FRANA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FRANA_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 gtest_discover_tests(frana_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -35,6 +36,11 @@ add_test(NAME cli.mesh_wall
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mesh_wall.sh $<TARGET_FILE:frana>
                  ${CMAKE_CURRENT_BINARY_DIR}/output/cli_mesh_wall)
 set_tests_properties(cli.mesh_wall PROPERTIES LABELS unit)
+add_test(NAME cli.gis_prepare
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gis_prepare.sh $<TARGET_FILE:frana>
+                 ${CMAKE_CURRENT_BINARY_DIR}/output/cli_gis_prepare)
+set_tests_properties(cli.gis_prepare PROPERTIES LABELS unit)
+
 
 # Verification (label `verification`, minutes): exact and manufactured solutions, lab cases.
 file(GLOB FRANA_VERIFICATION_TESTS CONFIGURE_DEPENDS verification/*.cpp)

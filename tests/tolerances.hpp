@@ -23,4 +23,16 @@ inline constexpr double add_remove_volume = 0.01;
 /// Geometric predicates on unit-size inputs: a few ulps.
 inline constexpr double geometry_eps = 1e-12;
 
+/// GIS bodies filled with columns of round(t / h) particles of h^3: each column is off by at
+/// most h/2 of its thickness, unbiased on average; over the ~10^3 columns of a test body the sum
+/// stays within 2% (the acceptance bound of the GIS issue), rim columns thinner than h/2 included.
+inline constexpr double gis_volume = 0.02;
+/// The same terrain prepared from a raster in EPSG:4326 and one in UTM: node positions agree
+/// within h/10 (issue acceptance); the bilinear resampling of the two rasters differs by
+/// O(pixel^2 |z''|), far below it.
+inline constexpr double gis_crs_agreement = 0.1; // in units of h
+/// Two ways of giving the same body (rupture = DEM - thickness on the same pixels): bilinear
+/// resampling is linear, so nodes differ by round-off of elevations ~10^3 m only.
+inline constexpr double gis_same_nodes = 1e-9; // m
+
 } // namespace frana::test

@@ -10,9 +10,12 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "app/case_hash.hpp"
+#include "app/gis_commands.hpp"
 #include "core/parallel.hpp"
 #include "frana/version.hpp"
 #include "io/atomic_file.hpp"
+#include "io/case_toml.hpp"
 #include "io/state_h5.hpp"
 #include "io/vtk_output.hpp"
 #include "mesh/boundary.hpp"
@@ -50,17 +53,6 @@ NodeCounts count_nodes(const model::ParticleCloud& c, index_t materials) {
         }
     }
     return n;
-}
-
-/// FNV-1a hash of the case file's bytes, as 16 hex digits: ties a state file to its case.
-std::string case_hash(const std::filesystem::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    std::uint64_t h = 1469598103934665603ULL;
-    for (std::istreambuf_iterator<char> it(in), end; it != end; ++it) {
-        h ^= static_cast<unsigned char>(*it);
-        h *= 1099511628211ULL;
-    }
-    return fmt::format("{:016x}", h);
 }
 
 std::string vec_text(const Vec3& v) {
@@ -111,6 +103,7 @@ std::array<index_t, 5> count_status(const mesh::TetMesh& m) {
 } // namespace
 
 int info(const std::filesystem::path& case_file, const CommonOptions& options) {
+    if (const auto spec = io::load_case(case_file); spec.gis) return gis_info(spec, options);
     const ThreadLimit limit(options.threads);
     const InitialState s = build_initial_state(case_file, limit.threads());
     const auto& spec = s.spec;
@@ -175,6 +168,8 @@ int info(const std::filesystem::path& case_file, const CommonOptions& options) {
 
 int prepare(const std::filesystem::path& case_file, const std::filesystem::path& out,
             const CommonOptions& options) {
+    if (const auto spec = io::load_case(case_file); spec.gis)
+        return gis_prepare(spec, out, options);
     const ThreadLimit limit(options.threads);
     const InitialState s = build_initial_state(case_file, limit.threads());
     const auto& spec = s.spec;
@@ -225,6 +220,7 @@ int prepare(const std::filesystem::path& case_file, const std::filesystem::path&
 
 int run(const std::filesystem::path& case_file, const std::filesystem::path& out,
         const CommonOptions& options, const RunCommandOptions& run_options) {
+    if (const auto spec = io::load_case(case_file); spec.gis) return gis_run(spec, out, options);
     const ThreadLimit limit(options.threads);
     InitialState s = build_initial_state(case_file, limit.threads());
     sim::RunOptions ro;

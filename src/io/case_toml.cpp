@@ -328,12 +328,18 @@ model::OutputSpec read_output(const Table& t) {
     return out;
 }
 
-model::NumericsSpec read_numerics(const Table& t) {
+model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
     t.allow_only({"spacing", "alpha", "picard_tol", "picard_max", "N", "N_slip", "penalty",
                   "scheme", "solver", "remesh_beta", "sliver_fraction", "r_min", "r_max",
                   "tessellation_margin", "stabilisation"});
     model::NumericsSpec num;
-    num.spacing = t.required_number("spacing", positive);
+    if (gis_spacing > 0 && !t.has("spacing"))
+        num.spacing = gis_spacing;
+    else
+        num.spacing = t.required_number("spacing", positive);
+    if (gis_spacing > 0 && num.spacing != gis_spacing)
+        t.fail("spacing", fmt::format("{} differs from gis.spacing = {}", num.spacing, gis_spacing),
+               "the same spacing as gis.spacing, or no numerics.spacing");
     t.read("alpha", {.lo = 1, .lo_open = true}, num.alpha);
     t.read("picard_tol", {.lo = 0, .hi = 1, .lo_open = true, .hi_open = true}, num.picard_tol);
     if (const auto* n = t.get("picard_max"))
@@ -644,28 +650,206 @@ void check_block_sizes(const Reader& reader, const model::CaseSpec& spec) {
     }
 }
 
-void reject_unsupported(const Table& top) {
-    if (top.has("basal")) top.fail("basal", "[[basal]] is not supported by this version of frana");
-    if (top.has("gis")) top.fail("gis", "[gis] is not supported by this version of frana");
+// --- [gis] and [[basal]] -----------------------------------------------------------------------
+
+/// A file named by key `k`: a relative path is taken from the case file's folder.
+std::filesystem::path read_path(const Table& t, std::string_view k,
+                                const std::filesystem::path& folder) {
+    const std::filesystem::path name = t.required_name(k);
+    return name.is_absolute() ? name : folder / name;
+}
+
+index_t read_material_name(const Table& t, const model::MaterialTable& materials) {
+    const std::string valid = "one of the declared materials: " + materials.names();
+    const std::string name = t.reader().string(t.required("material", valid), t.key("material"));
+    const index_t id = materials.find(name);
+    if (id == invalid_index)
+        t.fail("material", fmt::format("unknown material \"{}\"", name), valid);
+    return id;
+}
+
+std::array<real, 2> read_point(const Table& t, std::string_view k) {
+    const std::string valid = "an array [x, y] of 2 numbers";
+    const auto p = t.reader().vector<2>(*t.get(k), t.key(k), valid);
+    return {p[0], p[1]};
+}
+
+model::GisRelease read_gis_release(const Table& t, const model::MaterialTable& materials,
+                                   const std::filesystem::path& folder, std::size_t number) {
+    using Kind = model::GisRelease::Kind;
+    t.allow_only({"name", "material", "rupture", "thickness", "polygon", "depth"});
+    model::GisRelease r;
+    r.name = fmt::format("release[{}]", number);
+    if (t.has("name")) r.name = t.required_name("name");
+    r.material = read_material_name(t, materials);
+    const std::string_view kind = t.one_of({"rupture", "thickness", "polygon"}, "body geometry");
+    r.kind = kind == "rupture"     ? Kind::rupture
+             : kind == "thickness" ? Kind::thickness
+                                   : Kind::polygon;
+    if (r.kind != Kind::polygon) {
+        r.raster = read_path(t, kind, folder);
+        if (t.has("depth"))
+            t.fail("depth", fmt::format("does not apply to a body given by {}", kind),
+                   "depth only with polygon");
+        return r;
+    }
+    r.polygon = read_path(t, "polygon", folder);
+    const std::string valid = "a depth in m (a number > 0) or a raster file of it";
+    const toml::node& depth = t.required("depth", valid);
+    if (depth.is_string())
+        r.depth_raster = read_path(t, "depth", folder);
+    else
+        r.depth = t.reader().number(depth, t.key("depth"), positive);
+    return r;
+}
+
+model::GisReservoir read_gis_reservoir(const Table& t, const model::MaterialTable& materials,
+                                       const std::filesystem::path& folder, std::size_t number) {
+    t.allow_only({"name", "material", "level", "seed", "seed_lonlat", "polygon"});
+    model::GisReservoir r;
+    r.name = fmt::format("reservoir[{}]", number);
+    if (t.has("name")) r.name = t.required_name("name");
+    r.material = read_material_name(t, materials);
+    r.level = t.required_number("level", finite);
+    const std::string_view from = t.one_of({"seed", "seed_lonlat", "polygon"}, "seed");
+    if (from == "seed") r.seed = read_point(t, "seed");
+    if (from == "seed_lonlat") {
+        r.seed_lonlat = read_point(t, "seed_lonlat");
+        const auto [lon, lat] = *r.seed_lonlat;
+        if (std::abs(lon) > 180 || std::abs(lat) > 90)
+            t.fail("seed_lonlat", fmt::format("[{}, {}] is not a longitude, latitude", lon, lat),
+                   "[lon, lat] in degrees, lon in [-180, 180], lat in [-90, 90]");
+    }
+    if (from == "polygon") r.polygon = read_path(t, "polygon", folder);
+    return r;
+}
+
+model::GisWall read_gis_wall(const Table& t, const std::filesystem::path& folder) {
+    t.allow_only({"file", "crest", "thickness", "slip"});
+    model::GisWall w;
+    w.file = read_path(t, "file", folder);
+    w.crest = t.required_number("crest", finite);
+    t.read("thickness", positive, w.thickness);
+    t.read("slip", w.slip);
+    return w;
+}
+
+model::GisObservations read_gis_observations(const Table& t, const std::filesystem::path& folder) {
+    static constexpr std::string_view figures[] = {"runout_length", "max_runup_elevation",
+                                                   "deposit_area", "duration"};
+    t.allow_only({"trimline", "deposit", "source", "runout_length", "max_runup_elevation",
+                  "deposit_area", "duration"});
+    model::GisObservations o;
+    if (t.has("trimline")) o.trimline = read_path(t, "trimline", folder);
+    if (t.has("deposit")) o.deposit = read_path(t, "deposit", folder);
+    t.read("source", o.source);
+    for (std::string_view k : figures)
+        if (t.has(k))
+            o.figures.emplace_back(
+                std::string(k),
+                t.required_number(k, k == "max_runup_elevation" ? finite : non_negative));
+    return o;
+}
+
+model::GisSpec read_gis(const Table& t, const model::MaterialTable& materials,
+                        const std::filesystem::path& folder) {
+    t.allow_only({"dem", "crs", "aoi", "spacing", "release", "reservoir", "wall", "observations"});
+    model::GisSpec g;
+    g.dem = read_path(t, "dem", folder);
+    t.read("crs", g.crs);
+    if (g.crs.empty()) t.fail("crs", "is empty", "\"auto\" or a CRS such as \"EPSG:32633\"");
+    g.spacing = t.required_number("spacing", positive);
+    if (const toml::node* aoi = t.get("aoi")) {
+        if (aoi->is_string()) {
+            g.aoi_polygon = read_path(t, "aoi", folder);
+        } else {
+            const std::string valid = "[xmin, ymin, xmax, ymax] in the working CRS with xmin < "
+                                      "xmax, ymin < ymax, or a polygon file";
+            const auto box = t.reader().vector<4>(*aoi, t.key("aoi"), valid);
+            if (!(box[0] < box[2] && box[1] < box[3]))
+                t.fail("aoi", "the minimum is not below the maximum on every axis", valid);
+            if (box[2] - box[0] < 2 * g.spacing || box[3] - box[1] < 2 * g.spacing)
+                t.fail("aoi", "is smaller than 2 node spacings across", valid);
+            if (g.crs == "auto")
+                t.fail("aoi", "a box needs an explicit working CRS (gis.crs is \"auto\")",
+                       "gis.crs = \"EPSG:...\", or aoi as a polygon file");
+            g.aoi_box = std::array<real, 4>{box[0], box[1], box[2], box[3]};
+        }
+    }
+    const std::vector<Table> releases = t.entries("release");
+    for (std::size_t i = 0; i < releases.size(); ++i)
+        g.releases.push_back(read_gis_release(releases[i], materials, folder, i + 1));
+    const std::vector<Table> reservoirs = t.entries("reservoir");
+    for (std::size_t i = 0; i < reservoirs.size(); ++i)
+        g.reservoirs.push_back(read_gis_reservoir(reservoirs[i], materials, folder, i + 1));
+    for (const Table& w : t.entries("wall")) g.walls.push_back(read_gis_wall(w, folder));
+    if (const auto o = t.optional_sub("observations"))
+        g.observations = read_gis_observations(*o, folder);
+    return g;
+}
+
+model::BasalSpec read_basal(const Table& t, const model::CaseSpec& spec) {
+    for (std::string_view k : {"plane", "mesh", "dem", "extent"})
+        if (t.has(k))
+            t.fail(k, "is not supported by this version of frana",
+                   "surface = \"gis\" (the sliding surface of the [gis] section)");
+    t.allow_only({"surface", "slip"});
+    model::BasalSpec b;
+    b.surface = t.required_choice("surface", {"gis"});
+    if (!spec.gis) t.fail("surface", "\"gis\" needs a [gis] section", "a [gis] section");
+    for (const Table& s : t.entries("slip")) {
+        s.allow_only({"material", "h_slip", "friction_angle"});
+        model::SlipLaw law;
+        law.material = read_material_name(s, spec.materials);
+        law.h_slip = s.required_number("h_slip", non_negative);
+        law.friction_angle =
+            s.required_number("friction_angle", {.lo = 0, .hi = 90, .hi_open = true});
+        b.slip.push_back(law);
+    }
+    return b;
+}
+
+/// [gis] spacing is the case's node spacing: [numerics] spacing may then be left out, and if it
+/// is given it must be the same.
+real gis_spacing(const Table& top) {
+    if (!top.has("gis")) return 0;
+    return top.sub("gis").required_number("spacing", positive);
+}
+
+/// A [gis] case builds its bodies and walls from files; primitives would need local coordinates
+/// that only `frana prepare` fixes (the origin).
+void reject_primitives_with_gis(const Table& top) {
+    if (!top.has("gis")) return;
+    for (std::string_view k : {"block", "wall"})
+        if (top.has(k))
+            top.fail(k, fmt::format("[[{}]] cannot be combined with [gis]", k),
+                     k == "block" ? "[[gis.release]] or [[gis.reservoir]]" : "[[gis.wall]]");
 }
 
 model::CaseSpec read_case(const Reader& reader, const toml::table& root,
                           const std::filesystem::path& file) {
     const Table top(reader, root, "");
-    reject_unsupported(top);
-    top.allow_only(
-        {"case", "time", "output", "numerics", "gravity", "material", "block", "wall", "probe"});
+    top.allow_only({"case", "time", "output", "numerics", "gravity", "material", "block", "wall",
+                    "probe", "gis", "basal"});
+    reject_primitives_with_gis(top);
     model::CaseSpec spec;
     spec.file = file;
     spec.info = read_info(top.sub("case"));
     if (const auto t = top.optional_sub("time")) spec.time = read_time(*t);
     if (const auto t = top.optional_sub("output")) spec.output = read_output(*t);
-    spec.numerics = read_numerics(top.sub("numerics"));
+    const real h_gis = gis_spacing(top);
+    if (h_gis > 0 && !top.has("numerics"))
+        spec.numerics.spacing = h_gis;
+    else
+        spec.numerics = read_numerics(top.sub("numerics"), h_gis);
     top.read("gravity", spec.gravity);
     spec.materials = read_materials(top);
+    if (top.has("gis")) spec.gis = read_gis(top.sub("gis"), spec.materials, file.parent_path());
+    for (const Table& t : top.entries("basal")) spec.basal.push_back(read_basal(t, spec));
     for (const Table& t : top.entries("block"))
         spec.blocks.push_back(read_block(t, spec.materials));
-    if (spec.blocks.empty()) top.fail("block", "no block declared", "at least one [[block]]");
+    if (spec.blocks.empty() && !spec.gis)
+        top.fail("block", "no block declared", "at least one [[block]] (or a [gis] section)");
     for (const Table& t : top.entries("wall"))
         spec.walls.push_back(read_wall(t, file.parent_path()));
     const std::vector<Table> probes = top.entries("probe");

@@ -2,6 +2,7 @@
 // Reporting of VTK errors as Frana errors, shared by the VTK readers and writers of src/io.
 // Internal to src/io (it includes VTK headers): no header outside src/io includes it.
 #include <algorithm>
+#include <cstring>
 #include <string>
 #include <string_view>
 
@@ -78,8 +79,10 @@ inline std::string error_code_text(unsigned long code) {
         return "no file name";
     case vtkErrorCode::OutOfDiskSpaceError:
         return "out of disk space";
-    default:
-        return fmt::format("VTK error code {}", code);
+    default: // below FirstVTKErrorCode, VTK passes the system's errno on (EFBIG, EIO, ...)
+        return code > 0 && code < vtkErrorCode::FirstVTKErrorCode
+                   ? std::string(std::strerror(static_cast<int>(code)))
+                   : fmt::format("VTK error code {}", code);
     }
 }
 

@@ -27,6 +27,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
@@ -332,13 +333,9 @@ std::vector<Tet> tets_of(vtkUnstructuredGrid* grid, const fs::path& file) {
     return tets;
 }
 
-} // namespace
-
-// --- public API --------------------------------------------------------------------------------
-
-void write_vtu(const fs::path& file, const model::ParticleCloud& cloud, const mesh::TetMesh& mesh,
-               double time) {
-    const vtkSmartPointer<vtkUnstructuredGrid> grid = make_grid(cloud, mesh, time);
+/// Writes a grid made by make_grid atomically.
+void write_grid(const fs::path& file, const vtkSmartPointer<vtkUnstructuredGrid>& grid,
+                const mesh::TetMesh& mesh) {
     // 32-bit ids halve the connectivity on disk; offsets reach 4 x (kept tets).
     const bool ids_fit_32_bits =
         4 * static_cast<std::int64_t>(mesh.kept.size()) <= std::numeric_limits<std::int32_t>::max();
@@ -347,6 +344,7 @@ void write_vtu(const fs::path& file, const model::ParticleCloud& cloud, const me
         VtkMessages messages;
         vtkNew<vtkXMLUnstructuredGridWriter> writer;
         messages.watch(writer);
+        messages.watch(writer->GetExecutive()); // a failed write is also reported by the pipeline
         writer->SetInputData(grid);
         writer->SetFileName(tmp.c_str());
         writer->SetDataModeToAppended();
@@ -364,6 +362,29 @@ void write_vtu(const fs::path& file, const model::ParticleCloud& cloud, const me
             throw InputError(fmt::format("{}: cannot write ({})", file.string(), reason));
         }
     });
+}
+
+} // namespace
+
+// --- public API --------------------------------------------------------------------------------
+
+void write_vtu(const fs::path& file, const model::ParticleCloud& cloud, const mesh::TetMesh& mesh,
+               double time) {
+    write_grid(file, make_grid(cloud, mesh, time), mesh);
+}
+
+void write_vtu(const fs::path& file, const model::ParticleCloud& cloud, const mesh::TetMesh& mesh,
+               double time, const Georeference& georeference) {
+    const vtkSmartPointer<vtkUnstructuredGrid> grid = make_grid(cloud, mesh, time);
+    auto origin = new_array<vtkDoubleArray>("origin", 3, 1);
+    for (int k = 0; k < 3; ++k)
+        origin->SetComponent(0, k, georeference.origin[static_cast<std::size_t>(k)]);
+    grid->GetFieldData()->AddArray(origin);
+    vtkNew<vtkStringArray> crs;
+    crs->SetName("crs_wkt");
+    crs->InsertNextValue(georeference.crs_wkt.c_str());
+    grid->GetFieldData()->AddArray(crs);
+    write_grid(file, grid, mesh);
 }
 
 PvdSeries::PvdSeries(fs::path pvd_file, std::vector<PvdEntry> entries)
@@ -466,6 +487,14 @@ VtuContents read_vtu(const fs::path& file) {
     if (time == nullptr || time->GetNumberOfTuples() < 1)
         throw InputError(fmt::format("{}: field data 'time': missing", file.string()));
     out.time = time->GetComponent(0, 0);
+    vtkDataArray* origin = grid->GetFieldData()->GetArray("origin");
+    if (origin != nullptr && origin->GetNumberOfComponents() == 3 &&
+        origin->GetNumberOfTuples() == 1)
+        for (int k = 0; k < 3; ++k)
+            out.georeference.origin[static_cast<std::size_t>(k)] = origin->GetComponent(0, k);
+    if (auto* crs = vtkStringArray::SafeDownCast(grid->GetFieldData()->GetAbstractArray("crs_wkt"));
+        crs != nullptr && crs->GetNumberOfValues() > 0)
+        out.georeference.crs_wkt = crs->GetValue(0);
     return out;
 }
 

@@ -2,6 +2,7 @@
 // VTK XML output of a run (DESIGN.md section 7): one .vtu per output step holding the nodes and
 // the kept tetrahedra, and a .pvd time series that ParaView opens as one animated dataset.
 // VTK itself stays in vtk_output.cpp.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -33,6 +34,17 @@ namespace frana::io {
 /// std::invalid_argument if a kept tet references a node outside the cloud.
 void write_vtu(const std::filesystem::path& file, const model::ParticleCloud& cloud,
                const mesh::TetMesh& mesh, double time);
+
+/// Where the local coordinates of a georeferenced case are (DESIGN.md section 6).
+struct Georeference {
+    std::array<double, 3> origin{0, 0, 0}; ///< local (0, 0, 0) in the CRS
+    std::string crs_wkt;
+};
+
+/// write_vtu, plus field data "origin" (3 doubles) and "crs_wkt" (one string) so that the file
+/// can be placed back in its CRS (ParaView: Transform by the origin).
+void write_vtu(const std::filesystem::path& file, const model::ParticleCloud& cloud,
+               const mesh::TetMesh& mesh, double time, const Georeference& georeference);
 
 /// One step of a .pvd time series.
 struct PvdEntry {
@@ -80,6 +92,7 @@ struct VtuContents {
     std::vector<real> cell_volume;
     std::vector<index_t> cell_material;
     double time = 0;
+    Georeference georeference; ///< field data "origin", "crs_wkt" if present (else zero, empty)
     /// Every point / cell array of the file by name, components interleaved, converted to real.
     std::map<std::string, std::vector<real>> point_arrays;
     std::map<std::string, std::vector<real>> cell_arrays;

@@ -4,10 +4,12 @@
 // later, the solver. Defaults live here, beside the fields that use them.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/types.hpp"
+#include "model/GisSpec.hpp"
 #include "model/Material.hpp"
 #include "model/ProbeSpec.hpp"
 #include "model/Wall.hpp"
@@ -83,6 +85,9 @@ struct CaseSpec {
     std::vector<Block> blocks;
     std::vector<Wall> walls;
     std::vector<ProbeSpec> probes; ///< in the order of the file (and of probes.csv)
+    /// [gis]: the terrain and bodies come from rasters instead of [[block]]s and [[wall]]s.
+    std::optional<GisSpec> gis;
+    std::vector<BasalSpec> basal;
 };
 
 } // namespace frana::model

@@ -717,14 +717,18 @@ TEST(CaseToml, WallGeometryIsCheckedPerKind) {
     expect_error_at(error_of(p), "wall[1]");
 }
 
-TEST(CaseToml, UnsupportedSectionsAreNamed) {
+TEST(CaseToml, BasalTakesOnlyTheGisSurfaceAndGisExcludesBlocks) {
     Parts p;
     p.tail = "[[basal]]\nslip = []\n";
-    EXPECT_EQ(error_of(p),
-              case_file.string() + ": basal: [[basal]] is not supported by this version of frana");
-    p.tail = "[gis]\ndem = \"dem.tif\"\n";
-    EXPECT_EQ(error_of(p),
-              case_file.string() + ": gis: [gis] is not supported by this version of frana");
+    expect_error_at(error_of(p), "basal[1].surface");
+    p.tail = "[[basal]]\nsurface = \"gis\"\n";
+    EXPECT_THAT(error_of(p), HasSubstr("basal[1].surface: \"gis\" needs a [gis] section"));
+    p.tail = "[[basal]]\nplane = {point = [0, 0, 0], normal = [0, 0, 1]}\n";
+    EXPECT_THAT(error_of(p), HasSubstr("basal[1].plane: is not supported by this version"));
+    p.tail = "[gis]\ndem = \"dem.tif\"\nspacing = 0.01\n";
+    EXPECT_EQ(error_of(p), case_file.string() +
+                               ": block: [[block]] cannot be combined with [gis] (expected "
+                               "[[gis.release]] or [[gis.reservoir]])");
 }
 
 namespace {
