@@ -41,6 +41,22 @@ add_test(NAME cli.gis_prepare
                  ${CMAKE_CURRENT_BINARY_DIR}/output/cli_gis_prepare)
 set_tests_properties(cli.gis_prepare PROPERTIES LABELS unit)
 
+add_test(NAME cli.restart
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/restart.sh $<TARGET_FILE:frana>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/output/cli_restart)
+set_tests_properties(cli.restart PROPERTIES LABELS unit TIMEOUT 300)
+
+# Fuzzing (tests/fuzz): libFuzzer harnesses built with clang in a folder of their own; a few
+# seconds per harness in the normal suite, ten minutes each in `nightly`. Skipped (exit 77)
+# where clang-14 / libFuzzer are missing.
+add_test(NAME fuzz.smoke
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 10 ${CMAKE_BINARY_DIR}/fuzz)
+set_tests_properties(fuzz.smoke PROPERTIES LABELS unit TIMEOUT 900 SKIP_RETURN_CODE 77
+                     RESOURCE_LOCK frana_fuzz)
+add_test(NAME fuzz.nightly
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 600 ${CMAKE_BINARY_DIR}/fuzz)
+set_tests_properties(fuzz.nightly PROPERTIES LABELS nightly TIMEOUT 3600 SKIP_RETURN_CODE 77
+                     RESOURCE_LOCK frana_fuzz)
 
 # Verification (label `verification`, minutes): exact and manufactured solutions, lab cases.
 file(GLOB FRANA_VERIFICATION_TESTS CONFIGURE_DEPENDS verification/*.cpp)

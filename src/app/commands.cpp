@@ -12,6 +12,7 @@
 
 #include "app/case_hash.hpp"
 #include "app/gis_commands.hpp"
+#include "core/exit_codes.hpp"
 #include "core/parallel.hpp"
 #include "frana/version.hpp"
 #include "io/atomic_file.hpp"
@@ -229,6 +230,8 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
     ro.end_time = run_options.end_time;
     ro.progress = !run_options.quiet;
     ro.progress_terminal = isatty(fileno(stderr)) != 0;
+    ro.case_hash = case_hash(case_file);
+    ro.restart = run_options.restart;
     sim::Simulation simulation(std::move(s.spec), std::move(s.cloud), std::move(s.solids),
                                std::move(s.mesher), ro);
     const sim::RunSummary r = simulation.run();
@@ -244,7 +247,14 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
     }
     for (const auto& w : r.warnings) fmt::print("  warning: {}\n", w);
     fmt::print("  outputs in {}\n", out.string());
-    return 0;
+    if (r.status == "stopped") {
+        std::fprintf(stderr,
+                     "frana: stopped at t = %.6g s (step %lld), checkpoint written; resume with: "
+                     "frana run %s -o %s --restart\n",
+                     r.end_time, static_cast<long long>(r.steps), case_file.c_str(), out.c_str());
+        return exit_code::stopped;
+    }
+    return exit_code::ok;
 }
 
 } // namespace frana::app

@@ -21,10 +21,13 @@ int prepare(const std::filesystem::path& case_file, const std::filesystem::path&
 struct RunCommandOptions {
     std::optional<double> end_time; ///< overrides time.end
     bool quiet = false;             ///< no progress lines
+    bool restart = false;           ///< continue from OUT/checkpoint.h5
 };
 
-/// `frana run CASE.toml -o OUT [--end-time T]`: prepares the case and runs it, writing
-/// results.pvd, vtk/, probes.csv, steps.csv and summary.json (DESIGN.md section 7) to OUT.
+/// `frana run CASE.toml -o OUT [--end-time T] [--restart]`: prepares the case and runs it (or
+/// continues it from OUT/checkpoint.h5), writing results.pvd, vtk/, probes.csv, steps.csv,
+/// checkpoint.h5 and summary.json (DESIGN.md section 7) to OUT. Returns exit_code::stopped
+/// after a SIGINT/SIGTERM stop, with a line on stderr saying how to resume.
 int run(const std::filesystem::path& case_file, const std::filesystem::path& out,
         const CommonOptions& options, const RunCommandOptions& run_options);
 

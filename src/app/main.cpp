@@ -8,15 +8,20 @@
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
+#include "core/exit_codes.hpp"
 #include "core/memory.hpp"
+#include "core/stop_signal.hpp"
 #include "frana/version.hpp"
 #include "gis/crs.hpp"
 #include "postprocess/versions.hpp"
 
 namespace {
 
-/// Exit codes: 0 success, 1 bad input, 2 a run that failed, 3 an internal error.
-enum Exit : int { ok = 0, bad_input = 1, run_failed = 2, internal = 3 };
+// Exit codes (core/exit_codes.hpp, README.md): 0 success, 1 bad input, 2 a run that diverged,
+// 3 an internal error, 4 stopped by SIGINT/SIGTERM (resumable), 5 an output not written.
+using frana::exit_code::bad_input;
+using frana::exit_code::internal;
+using frana::exit_code::ok;
 
 int report(const char* kind, const std::exception& e, int code) {
     std::fprintf(stderr, "frana: %s%s\n", kind, e.what());
@@ -54,6 +59,8 @@ int main(int argc, char** argv) {
     run->add_option("--end-time", run_options.end_time, "stop at this time instead of time.end (s)")
         ->check(CLI::PositiveNumber);
     run->add_flag("--quiet", run_options.quiet, "no progress lines");
+    run->add_flag("--restart", run_options.restart,
+                  "continue from OUT/checkpoint.h5 (written for the same case file)");
 
     try {
         cli.parse(argc, argv);
@@ -71,13 +78,18 @@ int main(int argc, char** argv) {
         }
         if (info->parsed()) return frana::app::info(case_file, common);
         if (prepare->parsed()) return frana::app::prepare(case_file, out_dir, common);
-        if (run->parsed()) return frana::app::run(case_file, out_dir, common, run_options);
+        if (run->parsed()) {
+            frana::install_stop_handlers();
+            return frana::app::run(case_file, out_dir, common, run_options);
+        }
         std::fputs(cli.help().c_str(), stdout);
         return ok;
     } catch (const frana::InputError& e) {
         return report("", e, bad_input);
     } catch (const frana::RuntimeFailure& e) {
-        return report("", e, run_failed);
+        return report("", e, frana::exit_code::diverged);
+    } catch (const frana::OutputFailure& e) {
+        return report("", e, frana::exit_code::output_failed);
     } catch (const std::exception& e) {
         return report("internal error: ", e, internal);
     }

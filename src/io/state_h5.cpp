@@ -1,7 +1,9 @@
 #include "io/state_h5.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstddef>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <set>
@@ -9,7 +11,9 @@
 #include <system_error>
 #include <utility>
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <unistd.h>
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
@@ -154,6 +158,71 @@ std::string bad_solver_array(const SolverArray& a) {
         return fmt::format("solver array {}: {} values do not fill rows of {} columns", a.name,
                            a.values.size(), a.columns);
     return {};
+}
+
+/// Why `name` cannot be an HDF5 link name of ours; empty if it can.
+std::string bad_link_name(const std::string& name, const char* what) {
+    if (name.empty() || name == "." || name.find('/') != std::string::npos)
+        return fmt::format("{} name \"{}\" is not a valid HDF5 link name", what, name);
+    return {};
+}
+
+/// FNV-1a over the data of a state (StateHeader time/step/dt, the particle arrays, the solver
+/// arrays and the text lists in the order given): the content_hash attribute.
+class ContentHash {
+public:
+    void add(const void* data, std::size_t bytes) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < bytes; ++i) {
+            h_ ^= p[i];
+            h_ *= 1099511628211ULL;
+        }
+    }
+    template <typename T>
+    void add(std::span<const T> values) {
+        add(values.data(), values.size_bytes());
+    }
+    [[nodiscard]] std::string hex() const { return fmt::format("{:016x}", h_); }
+
+private:
+    std::uint64_t h_ = 1469598103934665603ULL;
+};
+
+std::string content_hash(const StateHeader& h, const model::ParticleCloud& cloud,
+                         std::span<const SolverArray> solver, std::span<const TextList> text) {
+    ContentHash c;
+    c.add(&h.time, sizeof h.time);
+    c.add(&h.step, sizeof h.step);
+    c.add(&h.dt, sizeof h.dt);
+    c.add(coefficients(cloud.position()));
+    c.add(coefficients(cloud.velocity()));
+    c.add(cloud.pressure());
+    c.add(cloud.material());
+    c.add(cloud.flags());
+    c.add(cloud.volume());
+    c.add(coefficients(cloud.normal()));
+    c.add(cloud.boundary());
+    for (const SolverArray& a : solver) {
+        c.add(a.name.data(), a.name.size());
+        c.add(std::span<const real>(a.values));
+    }
+    for (const TextList& t : text) {
+        c.add(t.name.data(), t.name.size());
+        for (const std::string& v : t.values) c.add(v.data(), v.size() + 1); // with the NUL
+    }
+    return c.hex();
+}
+
+/// Flushes `file` to the storage device: the rename that follows then publishes data that a
+/// crash of the machine cannot take back.
+void sync_to_disk(const fs::path& file, const std::string& target) {
+    const int fd = ::open(file.c_str(), O_RDONLY);
+    if (fd < 0 || ::fsync(fd) != 0) {
+        const std::string reason = std::strerror(errno);
+        if (fd >= 0) ::close(fd);
+        throw InputError(fmt::format("{}: cannot write ({})", target, reason));
+    }
+    ::close(fd);
 }
 
 // --- writing ------------------------------------------------------------------------------------
@@ -302,14 +371,29 @@ void write_solver(const Writer& w, hid_t root, std::span<const SolverArray> solv
     w.check(group.close(), "/solver");
 }
 
+void write_text(const Writer& w, hid_t root, std::span<const TextList> text) {
+    if (text.empty()) return;
+    Handle group = w.group(root, "text", "/text");
+    for (const TextList& t : text)
+        w.strings(group.get(), "/text/" + t.name, t.name.c_str(), t.values);
+    w.check(group.close(), "/text");
+}
+
 void check_writable(const fs::path& file, const StateHeader& header,
-                    const model::ParticleCloud& cloud, std::span<const SolverArray> solver) {
+                    const model::ParticleCloud& cloud, std::span<const SolverArray> solver,
+                    std::span<const TextList> text) {
     std::string problem = bad_material(cloud.material(), header.material_names.size());
     std::set<std::string> names;
     for (const SolverArray& a : solver) {
         if (problem.empty()) problem = bad_solver_array(a);
         if (problem.empty() && !names.insert(a.name).second)
             problem = fmt::format("solver array {} is given twice", a.name);
+    }
+    std::set<std::string> text_names;
+    for (const TextList& t : text) {
+        if (problem.empty()) problem = bad_link_name(t.name, "text list");
+        if (problem.empty() && !text_names.insert(t.name).second)
+            problem = fmt::format("text list {} is given twice", t.name);
     }
     if (!problem.empty())
         throw std::invalid_argument(
@@ -617,11 +701,69 @@ std::vector<SolverArray> read_solver(const Reader& r, hid_t root) {
     return arrays;
 }
 
+/// The names of the links in `group` in name order.
+std::vector<std::string> link_names(const Reader& r, hid_t group, const std::string& path) {
+    H5G_info_t info;
+    r.check(H5Gget_info(group, &info), path);
+    std::vector<std::string> names;
+    for (hsize_t i = 0; i < info.nlinks; ++i) {
+        const ssize_t length =
+            H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+        if (length < 0) r.fail_hdf5(path);
+        std::string name(static_cast<std::size_t>(length) + 1, '\0');
+        if (H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(),
+                               H5P_DEFAULT) < 0)
+            r.fail_hdf5(path);
+        name.resize(static_cast<std::size_t>(length));
+        names.push_back(std::move(name));
+    }
+    return names;
+}
+
+std::vector<TextList> read_text(const Reader& r, hid_t root) {
+    std::vector<TextList> lists;
+    if (!r.has_link(root, "text", "/text")) return lists;
+    const Handle group = r.group(root, "text", "/text");
+    for (std::string& name : link_names(r, group.get(), "/text")) {
+        const std::string path = "/text/" + name;
+        const Handle dataset = r.dataset(group.get(), name.c_str(), path);
+        lists.push_back({std::move(name), r.strings(dataset.get(), path)});
+    }
+    return lists;
+}
+
+/// Asks HDF5 not to run its own clean-up at process exit. After a failed read of a file with
+/// corrupt metadata, HDF5 1.10 cannot close some internal objects and prints a list of them to
+/// stderr at exit, after our one-line error. Every file of ours is closed explicitly (Handle),
+/// so there is nothing left for that clean-up to flush. Only effective before HDF5's first
+/// call in the process; harmless (ignored) after it.
+void skip_hdf5_exit_cleanup() {
+    static const bool done = [] {
+        H5dont_atexit();
+        return true;
+    }();
+    static_cast<void>(done);
+}
+
 } // namespace
 
 void write_state(const fs::path& file, const StateHeader& header, const model::ParticleCloud& cloud,
                  std::span<const SolverArray> solver) {
-    check_writable(file, header, cloud, solver);
+    write_state(file, header, cloud, solver, {});
+}
+
+void write_state(const fs::path& file, const StateHeader& header, const model::ParticleCloud& cloud,
+                 std::span<const SolverArray> solver, std::span<const TextList> text) {
+    skip_hdf5_exit_cleanup();
+    check_writable(file, header, cloud, solver, text);
+    const std::string hash = [&] {
+        // The hash follows the order the reader returns: name order.
+        std::vector<SolverArray> s(solver.begin(), solver.end());
+        std::sort(s.begin(), s.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+        std::vector<TextList> t(text.begin(), text.end());
+        std::sort(t.begin(), t.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+        return content_hash(header, cloud, s, t);
+    }();
     write_atomically(file, [&](const fs::path& tmp) {
         const QuietErrors quiet;
         const Writer w(file.string());
@@ -636,12 +778,16 @@ void write_state(const fs::path& file, const StateHeader& header, const model::P
             write_header(w, root.get(), header);
             write_particles(w, root.get(), cloud);
             write_solver(w, root.get(), solver);
+            write_text(w, root.get(), text);
+            w.attribute(root.get(), "/", "content_hash", hash);
         }
         w.check(h5.close(), "the file"); // the final flush: a full disk may only show here
+        sync_to_disk(tmp, file.string());
     });
 }
 
 State read_state(const fs::path& file) {
+    skip_hdf5_exit_cleanup();
     const QuietErrors quiet;
     const Reader r(file.string());
     const Handle h5 = open_file(r, file);
@@ -650,6 +796,18 @@ State read_state(const fs::path& file) {
     state.header = read_header(r, root.get());
     state.cloud = read_particles(r, root.get(), state.header.material_names.size());
     state.solver = read_solver(r, root.get());
+    state.text = read_text(r, root.get());
+    const htri_t has_hash = H5Aexists(root.get(), "content_hash");
+    if (has_hash < 0) r.fail_hdf5("/");
+    if (has_hash > 0) {
+        const std::string stored = r.string(root.get(), "/", "content_hash");
+        const std::string actual =
+            content_hash(state.header, state.cloud, state.solver, state.text);
+        if (stored != actual)
+            r.fail("/", fmt::format("the data does not match its content_hash ({} stored, {} "
+                                    "read): the file is corrupt",
+                                    stored, actual));
+    }
     return state;
 }
 

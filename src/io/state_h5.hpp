@@ -25,6 +25,13 @@
 //                     (readers also accept variable-length strings)
 //   /solver/          optional group: one double dataset per SolverArray, rows x columns
 //                     (1-D when columns = 1); absent in case.h5
+//   /text/            optional group: one dataset of strings per TextList (a checkpoint's
+//                     warnings so far); absent in case.h5
+//   /                 attribute content_hash  string, 16 hex digits: FNV-1a over the header's
+//                     time, step and dt and the bytes of every array above in this order;
+//                     read_state refuses a file whose content does not match it (a bit flipped
+//                     in a double that HDF5's own metadata checks cannot see). Optional: files
+//                     without it are read unchecked.
 //
 // Arrays longer than one chunk (32768 rows) are chunked and compressed (shuffle + deflate);
 // shorter ones are contiguous. Doubles are stored as IEEE little-endian, so they round-trip
@@ -72,23 +79,40 @@ struct SolverArray {
 };
 
 /// Writes the header, every array of the cloud and the solver arrays to `file`, atomically
-/// (write_atomically: a reader never sees a partial file, a failed write leaves none).
+/// (write_atomically: a reader never sees a partial file, a failed write leaves none; the
+/// temporary is fsync'ed before the rename, so after a crash of the machine the file on disk is
+/// still the previous complete one or the new complete one).
 /// Throws InputError "FILE: cannot write OBJECT (REASON)" if the file cannot be written, and
 /// std::invalid_argument if the data cannot be a valid state (a material id without a name in
 /// header.material_names, a malformed SolverArray): read_state would refuse such a file.
 void write_state(const std::filesystem::path& file, const StateHeader& header,
                  const model::ParticleCloud& cloud, std::span<const SolverArray> solver = {});
 
+/// A named list of strings a checkpoint carries beside the arrays. Stored as /text/NAME.
+struct TextList {
+    std::string name; ///< an HDF5 link name: not empty, no '/', not "."
+    std::vector<std::string> values;
+
+    bool operator==(const TextList&) const = default;
+};
+
+/// Like write_state above, with string lists in /text as well.
+void write_state(const std::filesystem::path& file, const StateHeader& header,
+                 const model::ParticleCloud& cloud, std::span<const SolverArray> solver,
+                 std::span<const TextList> text);
+
 struct State {
     StateHeader header;
     model::ParticleCloud cloud;
     std::vector<SolverArray> solver; ///< the arrays of /solver in name order; empty if none
+    std::vector<TextList> text;      ///< the lists of /text in name order; empty if none
 };
 
 /// Reads a file written by write_state back: the cloud is rebuilt exactly (bitwise doubles, the
 /// raw flags including mesh-state bits, same node order). Throws InputError "FILE: ..." if the
 /// file is missing, not HDF5, not a frana state file, of another format_version, lacks an
-/// object, has arrays of inconsistent lengths or types, or cannot be read (truncated, corrupt).
+/// object, has arrays of inconsistent lengths or types, cannot be read (truncated, corrupt), or
+/// holds data that does not match its content_hash.
 [[nodiscard]] State read_state(const std::filesystem::path& file);
 
 } // namespace frana::io

@@ -151,6 +151,19 @@ std::span<const real> ProbeSet::sample(real time, const model::ParticleCloud& cl
     return row_;
 }
 
+void ProbeSet::restore(const ProbeState& s) {
+    const std::size_t n = columns_.size();
+    if (s.row.size() != n || s.min.size() != n || s.max.size() != n || s.samples < 0)
+        throw std::invalid_argument(
+            fmt::format("probe state of {} / {} / {} values (row / min / max) for {} columns",
+                        s.row.size(), s.min.size(), s.max.size(), n));
+    samples_ = s.samples;
+    time_ = s.time;
+    row_ = s.row;
+    min_ = s.min;
+    max_ = s.max;
+}
+
 std::vector<ColumnSummary> ProbeSet::summary() const {
     std::vector<ColumnSummary> out;
     out.reserve(columns_.size());

@@ -43,6 +43,16 @@ struct ColumnSummary {
     real final = std::numeric_limits<real>::quiet_NaN();
 };
 
+/// What a ProbeSet remembers between samples, for a checkpoint: the sample count, the last
+/// sample (time and row) and the running min and max of each column.
+struct ProbeState {
+    index_t samples = 0;
+    real time = 0;
+    std::vector<real> row, min, max; ///< one value per column
+
+    bool operator==(const ProbeState&) const = default; // note: NaN != NaN
+};
+
 class ProbeSet {
 public:
     ProbeSet() = default;
@@ -73,6 +83,11 @@ public:
     [[nodiscard]] index_t samples() const { return samples_; }
     [[nodiscard]] real last_time() const { return time_; }
     [[nodiscard]] std::span<const real> last_row() const { return row_; }
+
+    /// The state to checkpoint, and its restoration (a resumed run continues the summaries).
+    /// restore() throws std::invalid_argument if the arrays do not have one value per column.
+    [[nodiscard]] ProbeState state() const { return {samples_, time_, row_, min_, max_}; }
+    void restore(const ProbeState& s);
 
     /// Per column, in the order of columns(). Before the first sample every value is NaN.
     [[nodiscard]] std::vector<ColumnSummary> summary() const;

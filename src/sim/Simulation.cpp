@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <optional>
+#include <system_error>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -11,13 +14,17 @@
 
 #include "core/Stopwatch.hpp"
 #include "core/error.hpp"
+#include "core/exit_codes.hpp"
 #include "core/log.hpp"
+#include "core/stop_signal.hpp"
 #include "frana/version.hpp"
 #include "io/atomic_file.hpp"
 #include "io/vtk_output.hpp"
 #include "mesh/add_remove.hpp"
 #include "mesh/boundary.hpp"
 #include "sim/Probes.hpp"
+#include "sim/checkpoint.hpp"
+#include "sim/growing_csv.hpp"
 #include "sim/wall_force.hpp"
 
 namespace frana::sim {
@@ -46,36 +53,6 @@ solve::FractionalStepParams fractional_step_params(const model::CaseSpec& spec) 
 }
 
 namespace {
-
-/// A CSV file written under NAME.part and renamed to NAME when closed: a reader never takes a
-/// file that is still growing (or was cut by a crash) for a finished one.
-class GrowingCsv {
-public:
-    explicit GrowingCsv(fsys::path target) : target_(std::move(target)) {
-        part_ = target_;
-        part_ += ".part";
-        out_.open(part_, std::ios::trunc);
-        if (!out_) throw InputError(fmt::format("{}: cannot write", part_.string()));
-    }
-    GrowingCsv(const GrowingCsv&) = delete;
-    GrowingCsv& operator=(const GrowingCsv&) = delete;
-    ~GrowingCsv() {
-        try {
-            close();
-        } catch (...) { // a destructor must not throw; the .part file stays for inspection
-        }
-    }
-    std::ofstream& stream() { return out_; }
-    void close() {
-        if (!out_.is_open()) return;
-        out_.close();
-        fsys::rename(part_, target_);
-    }
-
-private:
-    fsys::path target_, part_;
-    std::ofstream out_;
-};
 
 std::string clock_string(double seconds) {
     const auto s = static_cast<long>(std::max(0.0, seconds));
@@ -111,9 +88,20 @@ Worst worst_node(const model::ParticleCloud& cloud) {
         const bool finite = std::isfinite(s) && std::isfinite(cloud.pressure()[i]) &&
                             cloud.position()[i].allFinite();
         if (!finite) return {i, s, false};
-        if (s > w.speed) w = {i, s, true};
+        if (s > w.speed || w.node == invalid_index) w = {i, s, true};
     }
     return w;
+}
+
+/// "node N (MATERIAL) at (x, y, z), |v| = S m/s": the worst node for a divergence message.
+std::string describe_node(const model::ParticleCloud& cloud, const model::MaterialTable& m,
+                          index_t i) {
+    if (i < 0 || i >= cloud.size()) return "no moving node";
+    const Vec3& x = cloud.position()[i];
+    const index_t k = cloud.material()[i];
+    return fmt::format("node {} ({}) at ({:.4g}, {:.4g}, {:.4g}), |v| = {:.3g} m/s", i,
+                       k >= 0 && k < m.size() ? m[k].name : std::string("no material"), x.x(),
+                       x.y(), x.z(), cloud.velocity()[i].norm());
 }
 
 nlohmann::ordered_json volumes_json(const std::vector<real>& v, const model::MaterialTable& m) {
@@ -160,6 +148,9 @@ void write_summary(const fsys::path& file, const model::CaseSpec& spec, const Ru
     j["probes"] = pj;
     j["warnings"] = s.warnings;
     if (!s.failure.empty()) j["failure"] = s.failure;
+    if (s.resumed_from) j["resumed_from"] = *s.resumed_from;
+    j["restarts"] = s.restarts;
+    j["checkpoint_time"] = s.checkpoint_time ? json_number(*s.checkpoint_time) : nullptr;
     io::write_text_atomically(file, j.dump(2) + "\n");
 }
 
@@ -194,66 +185,161 @@ RunSummary Simulation::run() {
     const index_t nmat = materials.size();
     const real end = options_.end_time.value_or(spec_.time.end);
     const real h = spec_.numerics.spacing;
-    fsys::create_directories(options_.out / "vtk");
+    const fsys::path checkpoint_file = options_.out / "checkpoint.h5";
+
+    // A resumed run takes the cloud and the driver's state from the checkpoint; the case,
+    // its solids and the mesher are the case's (the hash says they are the same).
+    std::optional<Checkpoint> resumed;
+    if (options_.restart) {
+        resumed = read_checkpoint(checkpoint_file, spec_, options_.case_hash);
+        cloud_ = std::move(resumed->cloud);
+        summary.resumed_from = resumed->progress.time;
+        summary.restarts = resumed->progress.restarts + 1;
+        summary.checkpoint_time = resumed->progress.time;
+        summary.warnings = resumed->progress.warnings;
+        if (resumed->frana_version != version_string)
+            summary.warnings.push_back(
+                fmt::format("resumed from a checkpoint of frana {} (this is {}): the result may "
+                            "differ from an unbroken run",
+                            resumed->frana_version, version_string));
+    }
+    {
+        std::error_code ec;
+        fsys::create_directories(options_.out / "vtk", ec);
+        if (ec)
+            throw OutputFailure(fmt::format("{}: cannot create the output folder ({})",
+                                            (options_.out / "vtk").string(), ec.message()));
+    }
 
     solve::FractionalStep scheme(fractional_step_params(spec_), materials, spec_.walls);
     ProbeSet probes(spec_);
     mesh::AddRemoveParams add_remove{h, spec_.numerics.r_min, spec_.numerics.r_max};
-    const real v_limit = speed_limit(cloud_, spec_);
 
-    io::PvdSeries series(options_.out / "results.pvd");
-    GrowingCsv probes_csv(options_.out / "probes.csv");
-    GrowingCsv steps_csv(options_.out / "steps.csv");
-    probes.write_header(probes_csv.stream());
-    {
-        auto& s = steps_csv.stream();
-        s << "step,time,dt,picard,picard_change,momentum_iterations,pressure_iterations,nodes,"
-             "isolated,added,removed,pushed_out,volume_remeshed,volume_moved";
-        for (const auto& m : materials) s << ",volume." << m.name;
-        s << ",t_mesh,t_assembly,t_solve,t_output\n";
+    std::string steps_header =
+        "step,time,dt,picard,picard_change,momentum_iterations,pressure_iterations,nodes,"
+        "isolated,added,removed,pushed_out,volume_remeshed,volume_moved";
+    for (const auto& m : materials) steps_header += ",volume." + m.name;
+    steps_header += ",t_mesh,t_assembly,t_solve,t_output";
+
+    real t = 0, dt = spec_.time.dt;
+    index_t step = 0;
+    real next_output = 0;
+    const real checkpoint_every = spec_.output.checkpoint_every;
+    real next_checkpoint =
+        checkpoint_every > 0 ? checkpoint_every : std::numeric_limits<real>::infinity();
+    real courant_h = 0;
+    real v_limit = 0;
+    double wall_before = 0; // wall seconds of the earlier segments of a resumed run
+    std::vector<io::PvdEntry> pvd_entries;
+    if (resumed) {
+        const RunProgress& p = resumed->progress;
+        t = p.time;
+        step = p.step;
+        dt = p.dt;
+        next_output = p.next_output;
+        next_checkpoint = p.next_checkpoint;
+        courant_h = p.courant_h;
+        v_limit = p.speed_limit;
+        summary.steps = step;
+        summary.end_time = t;
+        summary.node_steps = p.node_steps;
+        summary.nodes_max = p.nodes_max;
+        summary.timings = p.timings;
+        summary.volume_start = p.volume_start;
+        wall_before = p.wall_seconds;
+        probes.restore(resumed->probes);
+        if (fsys::exists(options_.out / "results.pvd")) {
+            pvd_entries = io::read_pvd(options_.out / "results.pvd");
+            std::erase_if(pvd_entries, [t](const io::PvdEntry& e) { return e.time > t; });
+        }
+        resumed.reset(); // the cloud has moved out; the rest is copied
+    } else {
+        v_limit = speed_limit(cloud_, spec_);
     }
+    io::PvdSeries series(options_.out / "results.pvd", std::move(pvd_entries));
+    GrowingCsv probes_csv =
+        summary.resumed_from
+            ? GrowingCsv::resume(options_.out / "probes.csv", probes.header(), 0, t)
+            : GrowingCsv(options_.out / "probes.csv", probes.header());
+    GrowingCsv steps_csv = summary.resumed_from
+                               ? GrowingCsv::resume(options_.out / "steps.csv", steps_header, 1, t)
+                               : GrowingCsv(options_.out / "steps.csv", steps_header);
+    if (summary.resumed_from && (!probes_csv.found() || !steps_csv.found()))
+        summary.warnings.push_back(fmt::format(
+            "resumed at t = {:.6g} s without the earlier probes.csv or steps.csv: their rows "
+            "before that time are missing",
+            t));
+
+    const auto progress_state = [&] {
+        RunProgress p;
+        p.time = t;
+        p.step = step;
+        p.dt = dt;
+        p.next_output = next_output;
+        p.next_checkpoint = next_checkpoint;
+        p.courant_h = courant_h;
+        p.speed_limit = v_limit;
+        p.node_steps = summary.node_steps;
+        p.nodes_max = summary.nodes_max;
+        p.wall_seconds = wall_before + wall.seconds();
+        p.restarts = summary.restarts;
+        p.timings = summary.timings;
+        p.volume_start = summary.volume_start;
+        p.warnings = summary.warnings;
+        return p;
+    };
+    const auto checkpoint = [&] {
+        const Stopwatch c;
+        write_checkpoint(checkpoint_file, spec_, options_.case_hash, cloud_, progress_state(),
+                         probes.state());
+        summary.checkpoint_time = t;
+        while (next_checkpoint <= t + 1e-9 * checkpoint_every) next_checkpoint += checkpoint_every;
+        summary.timings.output += c.seconds();
+    };
 
     Stopwatch clock;
     const mesh::TetMesh* mesh = &mesher_.remesh(cloud_, solids_);
     summary.timings.tessellation += clock.seconds();
-    summary.volume_start = mesh::kept_volume_by_material(*mesh, cloud_, nmat);
-    scheme.initial_pressure(cloud_, *mesh);
 
-    const auto record = [&](real t) {
+    const auto record = [&](real time) {
         Stopwatch c;
         std::vector<Vec3> forces;
         if (probes.needs_wall_forces())
             forces = wall_forces(cloud_, *mesh, materials, static_cast<index_t>(spec_.walls.size()),
                                  spec_.numerics.N);
-        probes.sample(t, cloud_, *mesh, materials, forces);
-        probes.write_row(probes_csv.stream());
-        probes_csv.stream().flush();
+        probes.sample(time, cloud_, *mesh, materials, forces);
+        probes_csv.write_line(probes.row());
         summary.timings.output += c.seconds();
     };
-    real next_output = 0;
-    const auto output = [&](real t, index_t step) {
+    index_t output_step = -1;
+    const auto output = [&](real time, index_t at_step) {
         Stopwatch c;
         if (spec_.output.vtk) {
-            const auto file = options_.out / "vtk" / fmt::format("step_{:05}.vtu", step);
-            io::write_vtu(file, cloud_, *mesh, t);
-            series.add(t, file);
+            const auto file = options_.out / "vtk" / fmt::format("step_{:05}.vtu", at_step);
+            io::write_vtu(file, cloud_, *mesh, time);
+            series.add(time, file);
         }
-        while (next_output <= t + 1e-9 * spec_.output.every) next_output += spec_.output.every;
+        while (next_output <= time + 1e-9 * spec_.output.every) next_output += spec_.output.every;
+        output_step = at_step;
         summary.timings.output += c.seconds();
     };
-    record(0);
-    output(0, 0);
+    if (!summary.resumed_from) {
+        summary.volume_start = mesh::kept_volume_by_material(*mesh, cloud_, nmat);
+        scheme.initial_pressure(cloud_, *mesh);
+        courant_h = mesh->h;
+        record(0);
+        output(0, 0);
+    }
 
-    real t = 0, dt = spec_.time.dt;
-    index_t step = 0;
-    bool remesh = false; // the first step uses the initial mesh
+    bool remesh = false; // the first step uses the mesh just made
     double last_progress = -1;
     const auto progress = [&](bool final) {
         if (!options_.progress) return;
         const double elapsed = wall.seconds();
         if (!final && elapsed - last_progress < (options_.progress_terminal ? 0.5 : 30.0)) return;
         last_progress = elapsed;
-        const double eta = t > 0 ? elapsed * (end - t) / t : 0;
+        const real start = summary.resumed_from.value_or(0);
+        const double eta = t > start ? elapsed * (end - t) / (t - start) : 0;
         const std::string line = fmt::format(
             "t = {:.4g} / {:.4g} s, step {}, dt {:.3g} s, {} nodes, {:.1f} us/node-step, "
             "elapsed {}, ETA {}",
@@ -266,108 +352,143 @@ RunSummary Simulation::run() {
         std::fflush(stderr);
     };
 
-    const auto diverge = [&](const std::string& what) {
+    const auto diverge = [&](index_t at_step, real at_time, const std::string& what) {
         summary.status = "diverged";
         summary.failure = fmt::format(
-            "diverged at step {}, t = {:.6g} s: {}; the outputs up to "
-            "t = {:.6g} s are kept",
-            step, t, what, series.entries().empty() ? 0.0 : series.entries().back().time);
+            "diverged at step {}, t = {:.6g} s: {}; the outputs up to t = {:.6g} s are kept{}",
+            at_step, at_time, what, series.entries().empty() ? 0.0 : series.entries().back().time,
+            summary.checkpoint_time
+                ? fmt::format(", and {} (t = {:.6g} s)", checkpoint_file.string(),
+                              *summary.checkpoint_time)
+                : std::string());
     };
 
-    while (t < end * (1 - 1e-12)) {
-        // Time step: fixed, or the Courant limit on h / |v| capped by dt_max; never past the
-        // end of the run.
-        if (spec_.time.adaptive) {
-            const real vmax = std::max(worst_node(cloud_).speed, 1e-12);
-            dt = std::min(spec_.time.dt_max, spec_.time.courant * mesh->h / vmax);
-        }
-        dt = std::min(dt, end - t);
-        scheme.set_time_step(dt);
+    try {
+        while (t < end * (1 - 1e-12)) {
+            // Time step: fixed, or the Courant limit on h / |v| capped by dt_max. The last
+            // step is shortened to end on the end time, unless it is within rounding of a full
+            // one: a run to T/2 then takes the same steps as the first half of a run to T.
+            if (spec_.time.adaptive) {
+                const real vmax = std::max(worst_node(cloud_).speed, 1e-12);
+                dt = std::min(spec_.time.dt_max, spec_.time.courant * courant_h / vmax);
+            }
+            const real dt_step = end - t < dt * (1 - 1e-9) ? end - t : dt;
+            scheme.set_time_step(dt_step);
 
-        clock.restart();
-        if (remesh || spec_.numerics.remesh_beta <= 0 ||
-            mesher_.distortion(cloud_) > spec_.numerics.remesh_beta)
+            clock.restart();
+            if (remesh || spec_.numerics.remesh_beta <= 0 ||
+                mesher_.distortion(cloud_) > spec_.numerics.remesh_beta)
+                mesh = &mesher_.remesh(cloud_, solids_);
+            const double t_mesh = clock.seconds();
+            summary.timings.tessellation += t_mesh;
+            courant_h = mesh->h;
+            // Volume of the step's mesh before and after the move: the change is the
+            // solver's (incompressibility), the change from one step's "moved" to the next
+            // one's "remeshed" is the remeshing's and the add/remove's.
+            const real volume_remeshed = mesh::kept_volume(*mesh, cloud_.position());
+
+            solve::StepReport r;
+            try {
+                r = scheme.advance(cloud_, *mesh);
+            } catch (const RuntimeFailure& e) {
+                diverge(step + 1, t + dt_step,
+                        fmt::format("{}; fastest node: {}", e.what(),
+                                    describe_node(cloud_, materials, worst_node(cloud_).node)));
+                break;
+            }
+            t += dt_step;
+            ++step;
+            summary.steps = step;
+            summary.end_time = t;
+            summary.timings.assembly += r.assembly_seconds;
+            summary.timings.solve += r.solve_seconds;
+            const index_t active = static_cast<index_t>(mesh->tessellated_nodes);
+            summary.nodes_max = std::max(summary.nodes_max, active);
+            summary.node_steps += active;
+
+            const Worst w = worst_node(cloud_);
+            if (!w.finite || w.speed > v_limit) {
+                diverge(step, t,
+                        fmt::format("{} at {}",
+                                    w.finite ? fmt::format("|v| = {:.3g} m/s > {:.3g} m/s", w.speed,
+                                                           v_limit)
+                                             : std::string("non-finite velocity, pressure or "
+                                                           "position"),
+                                    describe_node(cloud_, materials, w.node)));
+                break;
+            }
+            if (!r.picard_converged && !std::isfinite(r.picard_change)) {
+                diverge(step, t,
+                        fmt::format("Picard change {} after {} iterations; fastest node: {}",
+                                    r.picard_change, r.picard_iterations,
+                                    describe_node(cloud_, materials, w.node)));
+                break;
+            }
+            if (!r.picard_converged && summary.warnings.size() < 20)
+                summary.warnings.push_back(fmt::format(
+                    "step {} (t = {:.6g} s): Picard stopped after {} iterations at change "
+                    "{:.3g} (picard_tol {}); fastest node: {}",
+                    step, t, r.picard_iterations, r.picard_change, spec_.numerics.picard_tol,
+                    describe_node(cloud_, materials, w.node)));
+
+            // A stop request ends the run after this step, with the outputs of a last step.
+            const bool last = t >= end * (1 - 1e-12) || stop_requested();
+            const double before_output = summary.timings.output;
+            record(t);
+            if (t >= next_output - 1e-9 * spec_.output.every || last) output(t, step);
+            const double t_output = summary.timings.output - before_output;
+
+            // Add and remove particles on this step's mesh; the next step retessellates.
+            const auto volumes = mesh::kept_volume_by_material(*mesh, cloud_, nmat);
+            const real volume_moved = mesh::kept_volume(*mesh, cloud_.position());
+            const index_t isolated = cloud_.count(model::NodeFlag::isolated);
+            const auto counts = mesh::add_remove_particles(cloud_, *mesh, solids_, add_remove);
+            remesh = counts.added > 0 || counts.removed > 0;
+
+            std::string row = fmt::format(
+                "{},{:.9g},{:.6g},{},{:.3g},{},{},{},{},{},{},{}", step, t, dt_step,
+                r.picard_iterations, r.picard_change, r.momentum_iterations, r.pressure_iterations,
+                active, isolated, counts.added, counts.removed, r.pushed_out_of_walls);
+            row += fmt::format(",{:.9g},{:.9g}", volume_remeshed, volume_moved);
+            for (real v : volumes) row += fmt::format(",{:.9g}", v);
+            row += fmt::format(",{:.4g},{:.4g},{:.4g},{:.4g}", t_mesh, r.assembly_seconds,
+                               r.solve_seconds, t_output);
+            steps_csv.write_line(row);
+            summary.wall_seconds = wall_before + wall.seconds();
+
+            // The checkpoint holds the state the next step starts from.
+            if (t >= next_checkpoint - 1e-9 * checkpoint_every || last) checkpoint();
+            progress(false);
+            if (last && t < end * (1 - 1e-12)) {
+                summary.status = "stopped";
+                break;
+            }
+        }
+
+        if (summary.status != "diverged") {
+            // The state at the end on a fresh mesh: volumes as the next step would see them.
+            clock.restart();
             mesh = &mesher_.remesh(cloud_, solids_);
-        const double t_mesh = clock.seconds();
-        summary.timings.tessellation += t_mesh;
-        // Volume of the step's mesh before and after the move: the change is the solver's
-        // (incompressibility), the change from one step's "moved" to the next one's
-        // "remeshed" is the remeshing's and the add/remove's.
-        const real volume_remeshed = mesh::kept_volume(*mesh, cloud_.position());
-
-        solve::StepReport r;
-        try {
-            r = scheme.advance(cloud_, *mesh);
-        } catch (const RuntimeFailure& e) {
-            diverge(e.what());
-            break;
+            summary.timings.tessellation += clock.seconds();
         }
-        t += dt;
-        ++step;
-        summary.steps = step;
-        summary.end_time = t;
-        summary.timings.assembly += r.assembly_seconds;
-        summary.timings.solve += r.solve_seconds;
-        const index_t active = static_cast<index_t>(mesh->tessellated_nodes);
-        summary.nodes_max = std::max(summary.nodes_max, active);
-        summary.node_steps += active;
-        if (!r.picard_converged && summary.warnings.size() < 20)
-            summary.warnings.push_back(fmt::format(
-                "step {} (t = {:.6g} s): Picard stopped after {} iterations at change {:.3g} "
-                "(picard_tol {})",
-                step, t, r.picard_iterations, r.picard_change, spec_.numerics.picard_tol));
-
-        const Worst w = worst_node(cloud_);
-        if (!w.finite || w.speed > v_limit) {
-            const Vec3& x = cloud_.position()[w.node];
-            diverge(fmt::format(
-                "{} at node {} ({}) at ({:.4g}, {:.4g}, {:.4g})",
-                w.finite ? fmt::format("|v| = {:.3g} m/s > {:.3g} m/s", w.speed, v_limit)
-                         : std::string("non-finite velocity or pressure"),
-                w.node, materials[cloud_.material()[w.node]].name, x.x(), x.y(), x.z()));
-            break;
-        }
-
-        const double before_output = summary.timings.output;
-        record(t);
-        if (t >= next_output - 1e-9 * spec_.output.every || t >= end * (1 - 1e-12)) output(t, step);
-        const double t_output = summary.timings.output - before_output;
-
-        // Add and remove particles on this step's mesh; the next step retessellates.
-        const auto volumes = mesh::kept_volume_by_material(*mesh, cloud_, nmat);
-        const real volume_moved = mesh::kept_volume(*mesh, cloud_.position());
-        const index_t isolated = cloud_.count(model::NodeFlag::isolated);
-        const auto counts = mesh::add_remove_particles(cloud_, *mesh, solids_, add_remove);
-        remesh = counts.added > 0 || counts.removed > 0;
-
-        auto& s = steps_csv.stream();
-        s << fmt::format("{},{:.9g},{:.6g},{},{:.3g},{},{},{},{},{},{},{}", step, t, dt,
-                         r.picard_iterations, r.picard_change, r.momentum_iterations,
-                         r.pressure_iterations, active, isolated, counts.added, counts.removed,
-                         r.pushed_out_of_walls);
-        s << fmt::format(",{:.9g},{:.9g}", volume_remeshed, volume_moved);
-        for (real v : volumes) s << fmt::format(",{:.9g}", v);
-        s << fmt::format(",{:.4g},{:.4g},{:.4g},{:.4g}\n", t_mesh, r.assembly_seconds,
-                         r.solve_seconds, t_output);
-        summary.wall_seconds = wall.seconds();
-        progress(false);
+        summary.volume_end = mesh::kept_volume_by_material(*mesh, cloud_, nmat);
+        probes_csv.close();
+        steps_csv.close();
+        summary.wall_seconds = wall_before + wall.seconds();
+        const auto& tm = summary.timings;
+        summary.timings.other = std::max(0.0, summary.wall_seconds - tm.tessellation - tm.assembly -
+                                                  tm.solve - tm.output);
+        progress(true);
+        write_summary(options_.out / "summary.json", spec_, summary, probes, options_.threads);
+    } catch (const InputError& e) {
+        // Everything the run reads was read before the loop: what fails now is a write.
+        throw OutputFailure(
+            fmt::format("{}; {}", e.what(),
+                        summary.checkpoint_time
+                            ? fmt::format("the last complete checkpoint {} (t = {:.6g} s) is kept",
+                                          checkpoint_file.string(), *summary.checkpoint_time)
+                            : std::string("no checkpoint was written yet")));
     }
-
-    if (summary.status == "completed") {
-        // The state at the end on a fresh mesh: volumes as the next step would see them.
-        clock.restart();
-        mesh = &mesher_.remesh(cloud_, solids_);
-        summary.timings.tessellation += clock.seconds();
-    }
-    summary.volume_end = mesh::kept_volume_by_material(*mesh, cloud_, nmat);
-    probes_csv.close();
-    steps_csv.close();
-    summary.wall_seconds = wall.seconds();
-    const auto& tm = summary.timings;
-    summary.timings.other =
-        std::max(0.0, summary.wall_seconds - tm.tessellation - tm.assembly - tm.solve - tm.output);
-    progress(true);
-    write_summary(options_.out / "summary.json", spec_, summary, probes, options_.threads);
     if (summary.status == "diverged") throw RuntimeFailure(summary.failure);
     return summary;
 }

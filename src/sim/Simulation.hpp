@@ -9,6 +9,14 @@
 //   steps.csv                         per step: dt, Picard iterations, linear iterations, nodes,
 //                                     volume per material, timings (steps.csv.part while running)
 //   summary.json                      written once at the end, also when the run diverged
+//                                     or was stopped
+//   checkpoint.h5                     the state to resume from (sim/checkpoint.hpp), every
+//                                     output.checkpoint_every seconds and at the end
+//
+// Reliability (docs/reliability.md): every file is written under a temporary name and
+// renamed; a stop request (core/stop_signal.hpp) ends the run after the current step with a
+// checkpoint; a run with RunOptions::restart continues from OUT/checkpoint.h5 and, with
+// remesh_beta = 0 and one thread, reproduces an unbroken run bitwise.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -28,6 +36,8 @@ struct RunOptions {
     std::optional<real> end_time;  ///< overrides time.end
     bool progress = true;          ///< progress lines on stderr
     bool progress_terminal = true; ///< one self-overwriting line with ETA (a terminal)
+    std::string case_hash; ///< of the case file: stored in and checked against the checkpoint
+    bool restart = false;  ///< continue from out/checkpoint.h5
 };
 
 struct RunTimings {
@@ -49,7 +59,10 @@ struct RunSummary {
     std::vector<real> volume_start; ///< kept mesh volume per material, m3
     std::vector<real> volume_end;
     std::vector<std::string> warnings;
-    std::string failure; ///< what went wrong when status is "diverged"
+    std::string failure;                 ///< what went wrong when status is "diverged"
+    std::optional<real> resumed_from;    ///< time of the checkpoint this run continued from
+    index_t restarts = 0;                ///< times the run was resumed
+    std::optional<real> checkpoint_time; ///< time of the last checkpoint written or kept
 
     [[nodiscard]] double us_per_node_step() const {
         return node_steps > 0 ? 1e6 * wall_seconds / node_steps : 0;
@@ -66,10 +79,16 @@ public:
     Simulation(model::CaseSpec spec, model::ParticleCloud cloud, model::Solids solids,
                mesh::Mesher mesher, RunOptions options);
 
-    /// Runs to the end time and writes the outputs. A diverged run (NaN, a velocity far beyond
-    /// what the case can produce, a linear solve that fails) stops at that step, keeps the
-    /// outputs written so far intact, writes summary.json with status "diverged" and throws
-    /// RuntimeFailure naming the step, the time and the worst node.
+    /// Runs to the end time and writes the outputs. A diverged run (NaN or Inf, a velocity far
+    /// beyond what the case can produce, a linear solve that fails, a Picard iteration whose
+    /// change is not finite) stops at that step, keeps the outputs written so far and the last
+    /// checkpoint intact, writes summary.json with status "diverged" and throws RuntimeFailure
+    /// naming the step, the time and the worst node with its material and position.
+    /// A stop request (core/stop_signal.hpp) ends the run after the current step with its
+    /// outputs and a checkpoint; the summary's status is then "stopped".
+    /// With RunOptions::restart, continues from out/checkpoint.h5 (InputError if it is missing,
+    /// corrupt or of another case). An output that cannot be written throws OutputFailure
+    /// naming the file and the checkpoint kept.
     RunSummary run();
 
     [[nodiscard]] const model::ParticleCloud& cloud() const { return cloud_; }

@@ -54,7 +54,8 @@ TOML
 "$frana" run "$out/diverging.toml" -o "$out/diverging" --quiet > "$out/diverging.log" 2>&1
 status=$?
 check "diverging run exits 2" [ $status -eq 2 ]
-check "one line on stderr naming the step" grep -q "diverged at step 1, t = 0.05 s" "$out/diverging.log"
+check "one line on stderr naming the step, the time and the worst node" \
+  grep -Eq "diverged at step [0-9]+, t = [0-9.e-]+ s: .*node [0-9]+ \(water\) at \(" "$out/diverging.log"
 check "summary says diverged" grep -q '"status": "diverged"' "$out/diverging/summary.json"
 check "the t = 0 output is kept" [ -s "$out/diverging/vtk/step_00000.vtu" ]
 

@@ -1,0 +1,69 @@
+#pragma once
+// OUT/checkpoint.h5: everything `frana run --restart` needs to continue a run as if it had not
+// stopped (docs/reliability.md). It is an io/state_h5 file (header + every particle array with
+// its raw flags) whose /solver group holds the driver's state and /text the run's warnings:
+//
+//   /solver/run.next_output       1    time of the next VTK output, s
+//   /solver/run.next_checkpoint   1    time of the next periodic checkpoint, s (inf: none)
+//   /solver/run.courant_h         1    mesh size h the next adaptive time step uses, m
+//   /solver/run.speed_limit       1    the divergence bound on |v| of this run, m/s
+//   /solver/run.counters          4    node-steps, most active nodes, wall seconds, restarts
+//   /solver/run.timings           5    tessellation, assembly, solve, output, other, s
+//   /solver/run.volume_start      k    kept mesh volume per material at t = 0, m3
+//   /solver/probes.state          2    samples taken, time of the last one
+//   /solver/probes.row / .min / .max   one value per probes.csv column
+//   /text/warnings                     the warnings so far (summary.json)
+//
+// The header's time, step and dt are the run's; case_hash ties the file to its case file.
+// Later state (envelopes on basal nodes, material state) goes in as more /solver arrays or
+// groups: readers ignore what they do not know, and a checkpoint without them starts them
+// afresh.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "model/CaseSpec.hpp"
+#include "model/ParticleCloud.hpp"
+#include "sim/Probes.hpp"
+#include "sim/Simulation.hpp"
+
+namespace frana::sim {
+
+/// The driver's state besides the particles and probes.
+struct RunProgress {
+    real time = 0;
+    index_t step = 0;
+    real dt = 0; ///< the controller's time step (before clipping to the end time)
+    real next_output = 0;
+    real next_checkpoint = 0;
+    real courant_h = 0;
+    real speed_limit = 0;
+    double node_steps = 0;
+    index_t nodes_max = 0;
+    double wall_seconds = 0; ///< of all the run's segments so far
+    index_t restarts = 0;    ///< segments before this one
+    RunTimings timings;
+    std::vector<real> volume_start;
+    std::vector<std::string> warnings;
+};
+
+struct Checkpoint {
+    model::ParticleCloud cloud;
+    RunProgress progress;
+    ProbeState probes;
+    std::string frana_version; ///< that wrote it
+};
+
+/// Writes the checkpoint atomically (the previous file stays until the new one is complete).
+/// Throws InputError "FILE: cannot write ..." if it cannot be written.
+void write_checkpoint(const std::filesystem::path& file, const model::CaseSpec& spec,
+                      const std::string& case_hash, const model::ParticleCloud& cloud,
+                      const RunProgress& progress, const ProbeState& probes);
+
+/// Reads a checkpoint of `spec`'s case. Throws InputError, one line naming the file, if it is
+/// missing, not a checkpoint, corrupt or truncated, written for another case file (its case
+/// hash is not `case_hash`) or for other materials or probes.
+[[nodiscard]] Checkpoint read_checkpoint(const std::filesystem::path& file,
+                                         const model::CaseSpec& spec, const std::string& case_hash);
+
+} // namespace frana::sim

@@ -1,0 +1,265 @@
+#include <gtest/gtest.h>
+
+#include "unit/test_folder.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <span>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "frana/version.hpp"
+#include "io/case_toml.hpp"
+#include "io/state_h5.hpp"
+#include "sim/checkpoint.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using frana::index_t;
+using frana::real;
+using frana::Vec3;
+using namespace frana::sim;
+
+constexpr const char* case_text = R"(
+[case]
+name = "checkpointed"
+[time]
+end = 1.0
+dt = 1e-3
+[numerics]
+spacing = 0.01
+[[material]]
+name = "water"
+model = "newtonian"
+density = 1000
+viscosity = 1e-3
+[[material]]
+name = "mud"
+model = "bingham"
+density = 1800
+viscosity = 10
+yield_stress = 100
+[[block]]
+material = "water"
+box = [[0, 0, 0], [0.1, 0.1, 0.1]]
+[[wall]]
+box = [[0, 0, 0], [1, 1, 1]]
+[[probe]]
+name = "front"
+kind = "front"
+material = "mud"
+axis = "x"
+[[probe]]
+name = "c"
+kind = "centroid"
+material = "water"
+)";
+
+std::string read(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+class CheckpointTest : public frana::test::TestFolder {
+protected:
+    void SetUp() override {
+        TestFolder::SetUp();
+        spec_ = frana::io::parse_case(case_text, dir_ / "case.toml");
+        // Moving nodes of both materials and wall nodes, with every flag bit in use and values
+        // that only a bitwise copy keeps (subnormal, -0, the last bit of a mantissa).
+        for (index_t i = 0; i < 500; ++i) {
+            frana::model::NodeInit n;
+            const real s = static_cast<real>(i);
+            n.position = Vec3(0.1 * s, std::nextafter(s, 1e9), -0.0);
+            n.velocity = Vec3(std::numeric_limits<real>::denorm_min() * s, 1.0 / 3.0, -s);
+            n.pressure = 1e5 / (s + 1);
+            n.volume = 1e-6 * s;
+            if (i % 5 == 0) {
+                n.flags = frana::model::NodeFlag::wall;
+                n.boundary = 0;
+                n.normal = Vec3(0, 0, 1);
+            } else {
+                n.material = i % 2;
+            }
+            cloud_.add(n);
+            cloud_.flags()[i] |= static_cast<frana::model::Flags>(i % 64 & 0b111001);
+        }
+        progress_.time = 0.25;
+        progress_.step = 250;
+        progress_.dt = 1e-3;
+        progress_.next_output = 0.3;
+        progress_.next_checkpoint = std::numeric_limits<real>::infinity();
+        progress_.courant_h = 0.0047;
+        progress_.speed_limit = 12.5;
+        progress_.node_steps = 1.25e5;
+        progress_.nodes_max = 499;
+        progress_.wall_seconds = 12.0;
+        progress_.restarts = 1;
+        progress_.timings = {1, 2, 3, 4, 5};
+        progress_.volume_start = {1e-3, 2e-3};
+        progress_.warnings = {"step 3: Picard stopped", "second, with UTF-8: \u00e9"};
+        probes_.samples = 251;
+        probes_.time = 0.25;
+        const real nan = std::numeric_limits<real>::quiet_NaN();
+        probes_.row = {nan, 0.05, 0.05, 0.05}; // front of an empty material is NaN
+        probes_.min = {nan, 0.04, 0.04, 0.04};
+        probes_.max = {nan, 0.06, 0.06, 0.06};
+        file_ = dir_ / "checkpoint.h5";
+        write_checkpoint(file_, spec_, "0123456789abcdef", cloud_, progress_, probes_);
+    }
+
+    std::string input_error_of(const fs::path& file, const std::string& hash = "0123456789abcdef") {
+        try {
+            (void)read_checkpoint(file, spec_, hash);
+        } catch (const frana::InputError& e) {
+            return e.what();
+        }
+        return "no InputError";
+    }
+
+    frana::model::CaseSpec spec_;
+    frana::model::ParticleCloud cloud_;
+    RunProgress progress_;
+    ProbeState probes_;
+    fs::path file_;
+};
+
+template <typename T>
+bool same_bits(std::span<const T> a, std::span<const T> b) {
+    if (a.size() != b.size()) return false;
+    return a.empty() || std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;
+}
+
+TEST_F(CheckpointTest, RoundTripsEveryFieldBitwise) {
+    const Checkpoint c = read_checkpoint(file_, spec_, "0123456789abcdef");
+    ASSERT_EQ(c.cloud.size(), cloud_.size());
+    EXPECT_TRUE(same_bits<Vec3>(c.cloud.position(), cloud_.position()));
+    EXPECT_TRUE(same_bits<Vec3>(c.cloud.velocity(), cloud_.velocity()));
+    EXPECT_TRUE(same_bits<Vec3>(c.cloud.normal(), cloud_.normal()));
+    EXPECT_TRUE(same_bits<real>(c.cloud.pressure(), cloud_.pressure()));
+    EXPECT_TRUE(same_bits<real>(c.cloud.volume(), cloud_.volume()));
+    EXPECT_TRUE(same_bits<index_t>(c.cloud.material(), cloud_.material()));
+    EXPECT_TRUE(same_bits<index_t>(c.cloud.boundary(), cloud_.boundary()));
+    EXPECT_TRUE(same_bits<frana::model::Flags>(c.cloud.flags(), cloud_.flags()));
+
+    const RunProgress& p = c.progress;
+    EXPECT_EQ(p.time, 0.25);
+    EXPECT_EQ(p.step, 250);
+    EXPECT_EQ(p.dt, 1e-3);
+    EXPECT_EQ(p.next_output, 0.3);
+    EXPECT_TRUE(std::isinf(p.next_checkpoint));
+    EXPECT_EQ(p.courant_h, 0.0047);
+    EXPECT_EQ(p.speed_limit, 12.5);
+    EXPECT_EQ(p.node_steps, 1.25e5);
+    EXPECT_EQ(p.nodes_max, 499);
+    EXPECT_EQ(p.wall_seconds, 12.0);
+    EXPECT_EQ(p.restarts, 1);
+    EXPECT_EQ(p.timings.other, 5);
+    EXPECT_EQ(p.volume_start, progress_.volume_start);
+    EXPECT_EQ(p.warnings, progress_.warnings);
+    EXPECT_EQ(c.probes.samples, 251);
+    EXPECT_TRUE(same_bits<real>(c.probes.row, probes_.row));
+    EXPECT_TRUE(same_bits<real>(c.probes.min, probes_.min));
+    EXPECT_TRUE(same_bits<real>(c.probes.max, probes_.max));
+    EXPECT_EQ(c.frana_version, frana::version_string);
+}
+
+TEST_F(CheckpointTest, RewriteKeepsTheOldFileUntilTheNewOneIsComplete) {
+    const std::string before = read(file_);
+    // A write that fails (a material id with no name) leaves the old file as it was.
+    frana::model::ParticleCloud bad = cloud_;
+    bad.material()[1] = 7;
+    EXPECT_THROW(write_checkpoint(file_, spec_, "h", bad, progress_, probes_), std::exception);
+    EXPECT_EQ(read(file_), before);
+    for (const auto& e : fs::directory_iterator(dir_))
+        EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST_F(CheckpointTest, CaseHashMismatchIsOneLineNamingBothHashes) {
+    const std::string msg = input_error_of(file_, "fedcba9876543210");
+    EXPECT_NE(msg.find(file_.string() + ": written for a case file with hash 0123456789abcdef"),
+              std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("fedcba9876543210"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+}
+
+TEST_F(CheckpointTest, OtherProbesAreRefused) {
+    spec_.probes.pop_back(); // the case now has 1 column, the checkpoint 4
+    const std::string msg = input_error_of(file_);
+    EXPECT_NE(msg.find("/solver/probes.row: has 4 values (expected 1 for this case)"),
+              std::string::npos)
+        << msg;
+}
+
+TEST_F(CheckpointTest, CaseStateFileIsNotACheckpoint) {
+    frana::io::StateHeader h;
+    h.case_hash = "0123456789abcdef";
+    h.dt = 1e-3;
+    h.material_names = {"water", "mud"};
+    const fs::path file = dir_ / "case.h5";
+    frana::io::write_state(file, h, cloud_);
+    const std::string msg = input_error_of(file);
+    EXPECT_NE(msg.find("missing: not a checkpoint written by frana run"), std::string::npos) << msg;
+}
+
+// Every truncation of the file is a clear InputError naming it: never a crash, never another
+// exception (16 lengths from 0 to the whole file less one byte).
+TEST_F(CheckpointTest, EveryTruncationIsAnInputError) {
+    const std::string bytes = read(file_);
+    for (int k = 0; k < 16; ++k) {
+        const std::size_t length = k == 15 ? bytes.size() - 1 : bytes.size() * k / 15;
+        const fs::path cut = dir_ / fmt::format("cut_{}.h5", k);
+        std::ofstream(cut, std::ios::binary) << bytes.substr(0, length);
+        const std::string msg = input_error_of(cut);
+        EXPECT_NE(msg.find(cut.string()), std::string::npos) << length << " bytes: " << msg;
+    }
+}
+
+// A changed byte anywhere (64 positions over the file): an InputError or, where the byte is
+// unused padding, the same content as before; never a crash or a silently different state.
+// A changed byte in the particle data is caught by the content hash.
+TEST_F(CheckpointTest, CorruptedBytesAreCaughtOrHarmless) {
+    const std::string bytes = read(file_);
+    int refused = 0;
+    for (int k = 0; k < 64; ++k) {
+        std::string damaged = bytes;
+        const std::size_t at = (bytes.size() - 1) * static_cast<std::size_t>(k) / 63;
+        damaged[at] = static_cast<char>(damaged[at] ^ 0x5a);
+        const fs::path file = dir_ / fmt::format("flip_{}.h5", k);
+        std::ofstream(file, std::ios::binary) << damaged;
+        try {
+            const Checkpoint c = read_checkpoint(file, spec_, "0123456789abcdef");
+            EXPECT_TRUE(same_bits<Vec3>(c.cloud.position(), cloud_.position())) << "byte " << at;
+            EXPECT_TRUE(same_bits<Vec3>(c.cloud.velocity(), cloud_.velocity())) << "byte " << at;
+            EXPECT_TRUE(same_bits<real>(c.cloud.pressure(), cloud_.pressure())) << "byte " << at;
+        } catch (const frana::InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+            ++refused;
+        }
+    }
+    EXPECT_GT(refused, 32); // most bytes of the file are data or checked metadata
+
+    // A position coordinate found by its bytes (unique in the file): its change is invisible
+    // to HDF5 and only the content hash sees it.
+    const real v = cloud_.position()[123].y();
+    const std::string pattern(reinterpret_cast<const char*>(&v), sizeof v);
+    const std::size_t at = bytes.find(pattern);
+    ASSERT_NE(at, std::string::npos);
+    std::string damaged = bytes;
+    damaged[at] = static_cast<char>(damaged[at] ^ 1);
+    const fs::path file = dir_ / "flipped_velocity.h5";
+    std::ofstream(file, std::ios::binary) << damaged;
+    const std::string msg = input_error_of(file);
+    EXPECT_NE(msg.find("does not match its content_hash"), std::string::npos) << msg;
+}
+
+} // namespace
