@@ -22,6 +22,25 @@ constexpr real compact_volume = 0.01;
 /// line with the walls shifts by up to a spacing; a few per cent at 5 to 20 nodes across.
 constexpr real flowing_volume = 0.05;
 
+/// The head of a case with gravity tilted by `tilt_deg` about y (an inclined lab floor):
+/// dt = 2 ms, spacing h, output every 0.1 s.
+std::string tilted_case_head(const std::string& name, real tilt_deg, real end, real h) {
+    const real t = tilt_deg * M_PI / 180;
+    return fmt::format(R"(gravity = [{gx}, 0.0, {gz}]
+[case]
+name = "{name}"
+[time]
+end = {end}
+dt = 2e-3
+[output]
+every = 0.1
+[numerics]
+spacing = {h}
+)",
+                       fmt::arg("gx", 9.81 * std::sin(t)), fmt::arg("gz", -9.81 * std::cos(t)),
+                       fmt::arg("name", name), fmt::arg("end", end), fmt::arg("h", h));
+}
+
 } // namespace
 
 TEST(Couette, MovingLidGivesTheLinearProfile) {
@@ -58,29 +77,16 @@ friction_angle = 35)";
 /// the free top surface as on an infinite slope: with the seed's alpha = 1 it yields at
 /// tan(theta) = tan(phi) / sqrt(3), theta ~ 22 deg.
 std::string sand_box_case(const std::string& name, real tilt_deg, real box_height, real end) {
-    const real t = tilt_deg * M_PI / 180;
-    return fmt::format(R"(gravity = [{gx}, 0.0, {gz}]
-[case]
-name = "{name}"
-[time]
-end = {end}
-dt = 2e-3
-[output]
-every = 0.1
-[numerics]
-spacing = 0.01
-[[material]]
-{material}
+    return tilted_case_head(name, tilt_deg, end, 0.01) + fmt::format(R"([[material]]
+{}
 [[block]]
 material = "soil"
 box = [[0.0, 0.0, 0.0], [0.2, 0.1, 0.05]]
 [[wall]]
-box = [[0.0, 0.0, 0.0], [0.2, 0.1, {top}]]
+box = [[0.0, 0.0, 0.0], [0.2, 0.1, {}]]
 open_top = true
 )",
-                       fmt::arg("gx", 9.81 * std::sin(t)), fmt::arg("gz", -9.81 * std::cos(t)),
-                       fmt::arg("name", name), fmt::arg("end", end), fmt::arg("material", sand),
-                       fmt::arg("top", box_height));
+                                                                     sand, box_height);
 }
 } // namespace
 
@@ -116,23 +122,12 @@ namespace {
 /// stress on the wetted perimeter P = 0.2 m: it flows when tau_y < rho g sin(30 deg) A / P =
 /// 221 Pa (rho = 1800); its free faces stand while tau_y > rho g cos(30 deg) H / 2 = 382 Pa.
 std::string mud_channel_case(const std::string& name, real yield_stress, real end, real h = 0.01) {
-    const real t = 30 * M_PI / 180;
-    return fmt::format(R"(gravity = [{gx}, 0.0, {gz}]
-[case]
-name = "{name}"
-[time]
-end = {end}
-dt = 2e-3
-[output]
-every = 0.1
-[numerics]
-spacing = {h}
-[[material]]
+    return tilted_case_head(name, 30, end, h) + fmt::format(R"([[material]]
 name = "soil"
 model = "bingham"
 density = 1800
 viscosity = 10
-yield_stress = {tau}
+yield_stress = {}
 [[block]]
 material = "soil"
 box = [[0.0, 0.0, 0.0], [0.2, 0.1, 0.05]]
@@ -140,9 +135,7 @@ box = [[0.0, 0.0, 0.0], [0.2, 0.1, 0.05]]
 box = [[-0.2, 0.0, 0.0], [0.6, 0.1, 0.08]]
 open_top = true
 )",
-                       fmt::arg("gx", 9.81 * std::sin(t)), fmt::arg("gz", -9.81 * std::cos(t)),
-                       fmt::arg("name", name), fmt::arg("end", end), fmt::arg("tau", yield_stress),
-                       fmt::arg("h", h));
+                                                            yield_stress);
 }
 } // namespace
 
