@@ -95,8 +95,10 @@ std::string describe_geometry(const model::Wall& wall) {
     return std::visit(Visitor{}, wall.geometry);
 }
 
-std::array<index_t, 5> count_status(const mesh::TetMesh& m) {
-    std::array<index_t, 5> n{};
+/// Tets per TetStatus, indexed by the enumerator's value (contact_wedge is the last one).
+std::array<index_t, 6> count_status(const mesh::TetMesh& m) {
+    static_assert(static_cast<std::size_t>(mesh::TetStatus::contact_wedge) == 5);
+    std::array<index_t, 6> n{};
     for (auto s : m.status) ++n[static_cast<std::size_t>(s)];
     return n;
 }
@@ -150,8 +152,8 @@ int info(const std::filesystem::path& case_file, const CommonOptions& options) {
     fmt::print("mesh: {} nodes tessellated, {} Delaunay tets, {} kept tets\n", m.tessellated_nodes,
                m.tets.size(), m.kept_count());
     fmt::print("  dropped: {} too large (R > alpha h), {} wall/basal only, {} in a solid, {} "
-               "slivers; {} boundary faces\n",
-               status[1], status[2], status[3], status[4], m.boundary_faces.size());
+               "slivers, {} contact-line wedges; {} boundary faces\n",
+               status[1], status[2], status[3], status[4], status[5], m.boundary_faces.size());
     fmt::print("volume: kept mesh / blocks as declared\n");
     for (index_t k = 0; k < nmat; ++k)
         fmt::print("  {:<12} {:.6g} m3 / {:.6g} m3 ({:+.2f}%)\n", spec.materials[k].name, kept[k],
