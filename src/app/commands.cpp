@@ -60,39 +60,52 @@ std::string vec_text(const Vec3& v) {
     return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x(), v.y(), v.z());
 }
 
-/// One line on a wall's geometry, for `frana info`.
+/// One line on a wall's or a sliding surface's geometry, for `frana info`.
+struct GeometryText {
+    std::string operator()(const model::BoxWall& w) const {
+        return fmt::format("box {} - {}{}", vec_text(w.box.lo), vec_text(w.box.hi),
+                           w.open_top ? ", open top" : ", closed");
+    }
+    std::string operator()(const model::PlaneWall& w) const {
+        return fmt::format("plane through {}, normal {}, extent [{:.6g}, {:.6g}] x "
+                           "[{:.6g}, {:.6g}]",
+                           vec_text(w.point), vec_text(w.normal), w.lo[0], w.hi[0], w.lo[1],
+                           w.hi[1]);
+    }
+    std::string operator()(const model::MeshWall& w) const {
+        const model::TriangleSurface& s = *w.surface;
+        std::string shape =
+            s.closed() ? fmt::format("closed, {} bod{} enclosing {:.6g} m3", s.components(),
+                                     s.components() == 1 ? "y" : "ies", s.enclosed_volume())
+                       : fmt::format("open ({} rim edges; solid behind it, within its footprint)",
+                                     s.rim_edges());
+        if (s.reoriented_components() > 0 || s.reoriented_triangles() > 0)
+            shape += fmt::format("; reoriented: {} inside-out bodies, {} triangles against "
+                                 "their neighbours",
+                                 s.reoriented_components(), s.reoriented_triangles());
+        if (s.dropped_triangles() > 0)
+            shape += fmt::format("; {} zero-area triangles dropped", s.dropped_triangles());
+        return fmt::format("mesh {}: {} triangles, {}, area {:.6g} m2, bounding box {} - {}",
+                           w.file.string(), s.size(), shape, s.area(),
+                           vec_text(s.bounding_box().lo), vec_text(s.bounding_box().hi));
+    }
+    std::string operator()(const model::HeightFieldSurface& s) const {
+        const model::HeightField& f = *s.field;
+        return fmt::format("height field {}: {} x {} nodes at {:.6g} m from ({:.6g}, {:.6g})",
+                           s.file.empty() ? std::string("(built in memory)") : s.file.string(),
+                           f.nx(), f.ny(), f.spacing(), f.x0(), f.y0());
+    }
+    std::string operator()(const model::GisSurface&) const {
+        return "the [gis] sliding surface (built by frana prepare)";
+    }
+};
+
 std::string describe_geometry(const model::Wall& wall) {
-    struct Visitor {
-        std::string operator()(const model::BoxWall& w) const {
-            return fmt::format("box {} - {}{}", vec_text(w.box.lo), vec_text(w.box.hi),
-                               w.open_top ? ", open top" : ", closed");
-        }
-        std::string operator()(const model::PlaneWall& w) const {
-            return fmt::format("plane through {}, normal {}, extent [{:.6g}, {:.6g}] x "
-                               "[{:.6g}, {:.6g}]",
-                               vec_text(w.point), vec_text(w.normal), w.lo[0], w.hi[0], w.lo[1],
-                               w.hi[1]);
-        }
-        std::string operator()(const model::MeshWall& w) const {
-            const model::TriangleSurface& s = *w.surface;
-            std::string shape =
-                s.closed()
-                    ? fmt::format("closed, {} bod{} enclosing {:.6g} m3", s.components(),
-                                  s.components() == 1 ? "y" : "ies", s.enclosed_volume())
-                    : fmt::format("open ({} rim edges; solid behind it, within its footprint)",
-                                  s.rim_edges());
-            if (s.reoriented_components() > 0 || s.reoriented_triangles() > 0)
-                shape += fmt::format("; reoriented: {} inside-out bodies, {} triangles against "
-                                     "their neighbours",
-                                     s.reoriented_components(), s.reoriented_triangles());
-            if (s.dropped_triangles() > 0)
-                shape += fmt::format("; {} zero-area triangles dropped", s.dropped_triangles());
-            return fmt::format("mesh {}: {} triangles, {}, area {:.6g} m2, bounding box {} - {}",
-                               w.file.string(), s.size(), shape, s.area(),
-                               vec_text(s.bounding_box().lo), vec_text(s.bounding_box().hi));
-        }
-    };
-    return std::visit(Visitor{}, wall.geometry);
+    return std::visit(GeometryText{}, wall.geometry);
+}
+
+std::string describe_geometry(const model::SlidingSurface& surface) {
+    return std::visit(GeometryText{}, surface.geometry);
 }
 
 /// Tets per TetStatus, indexed by the enumerator's value (contact_wedge is the last one).
@@ -141,6 +154,30 @@ int info(const std::filesystem::path& case_file, const CommonOptions& options) {
             fmt::print("    {} nodes, {}{}\n", wall_nodes[w], wall.slip ? "free slip" : "no-slip",
                        wall.velocity.isZero() ? std::string()
                                               : ", velocity " + vec_text(wall.velocity) + " m/s");
+        }
+    }
+    if (!spec.basal.empty()) {
+        std::vector<index_t> basal_nodes(spec.basal.size(), 0);
+        std::vector<real> basal_area(spec.basal.size(), 0.0);
+        for (index_t i = 0; i < s.cloud.size(); ++i) {
+            const index_t b = s.cloud.boundary()[i];
+            if (s.cloud.has(i, model::NodeFlag::basal) && b >= 0 &&
+                static_cast<std::size_t>(b) < basal_nodes.size()) {
+                ++basal_nodes[static_cast<std::size_t>(b)];
+                basal_area[static_cast<std::size_t>(b)] += s.cloud.area()[i];
+            }
+        }
+        fmt::print("sliding surfaces\n");
+        for (std::size_t b = 0; b < spec.basal.size(); ++b) {
+            const auto& surface = spec.basal[b];
+            std::string laws;
+            for (const auto& law : surface.slip)
+                laws +=
+                    fmt::format("{}{} h_slip {} m, phi_b {} deg", laws.empty() ? "" : "; ",
+                                spec.materials[law.material].name, law.h_slip, law.friction_angle);
+            fmt::print("  {} {}\n", surface.name, describe_geometry(surface));
+            fmt::print("    {} nodes, area {:.6g} m2; slip: {}\n", basal_nodes[b], basal_area[b],
+                       laws.empty() ? "none" : laws);
         }
     }
     fmt::print("nodes: {} in all\n", s.cloud.size());

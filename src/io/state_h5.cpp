@@ -202,6 +202,7 @@ std::string content_hash(const StateHeader& h, const model::ParticleCloud& cloud
     c.add(cloud.volume());
     c.add(coefficients(cloud.normal()));
     c.add(cloud.boundary());
+    c.add(cloud.area());
     for (const SolverArray& a : solver) {
         c.add(a.name.data(), a.name.size());
         c.add(std::span<const real>(a.values));
@@ -357,6 +358,7 @@ void write_particles(const Writer& w, hid_t root, const model::ParticleCloud& cl
     w.array(g, "/particles/volume", "volume", cloud.volume(), 0);
     w.array(g, "/particles/normal", "normal", coefficients(cloud.normal()), 3);
     w.array(g, "/particles/boundary", "boundary", cloud.boundary(), 0);
+    w.array(g, "/particles/area", "area", cloud.area(), 0);
     w.check(group.close(), "/particles");
 }
 
@@ -649,6 +651,10 @@ model::ParticleCloud read_particles(const Reader& r, hid_t root, std::size_t n_m
     const auto flags = read_particle_array<model::Flags>(r, g, "flags", n);
     const auto volume = read_particle_array<real>(r, g, "volume", n);
     const auto boundary = read_particle_array<index_t>(r, g, "boundary", n);
+    // Files written before sliding surfaces had no areas: every node then has none.
+    const auto area = r.has_link(g, "area", "/particles/area")
+                          ? read_particle_array<real>(r, g, "area", n)
+                          : std::vector<real>(n, 0.0);
     if (const std::string problem = bad_material(material, n_materials); !problem.empty())
         r.fail("/particles/material", problem);
 
@@ -660,6 +666,7 @@ model::ParticleCloud read_particles(const Reader& r, hid_t root, std::size_t n_m
         node.material = material[i];
         node.volume = volume[i];
         node.boundary = boundary[i];
+        node.area = area[i];
         cloud.add(node);
         cloud.flags()[i] = flags[i]; // add() drops the mesh-state bits; a state keeps them
     }

@@ -12,6 +12,7 @@
 #include "model/GisSpec.hpp"
 #include "model/Material.hpp"
 #include "model/ProbeSpec.hpp"
+#include "model/SlidingSurface.hpp"
 #include "model/Wall.hpp"
 #include "model/shapes.hpp"
 
@@ -87,7 +88,7 @@ struct CaseSpec {
     std::vector<ProbeSpec> probes; ///< in the order of the file (and of probes.csv)
     /// [gis]: the terrain and bodies come from rasters instead of [[block]]s and [[wall]]s.
     std::optional<GisSpec> gis;
-    std::vector<BasalSpec> basal;
+    std::vector<SlidingSurface> basal; ///< [[basal]] sliding surfaces, in the order of the file
 };
 
 } // namespace frana::model

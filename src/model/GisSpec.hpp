@@ -65,17 +65,4 @@ struct GisSpec {
     GisObservations observations;
 };
 
-/// A slip law of one material on a sliding surface ([[basal]] slip list).
-struct SlipLaw {
-    index_t material = invalid_index;
-    real h_slip = 0;         ///< slip length, m
-    real friction_angle = 0; ///< degrees
-};
-
-/// [[basal]]: a sliding surface. Only `surface = "gis"` (the surface [gis] builds) is read yet.
-struct BasalSpec {
-    std::string surface; ///< "gis"
-    std::vector<SlipLaw> slip;
-};
-
 } // namespace frana::model

@@ -18,6 +18,7 @@ index_t ParticleCloud::add(const NodeInit& node) {
     volume_.push_back(node.volume);
     normal_.push_back(node.normal);
     boundary_.push_back(node.boundary);
+    area_.push_back(node.area);
     return size() - 1;
 }
 

@@ -20,6 +20,7 @@ struct NodeInit {
     real volume = 0;            ///< nodal (tributary) volume, m3
     Vec3 normal = Vec3::Zero(); ///< outward unit normal of the solid, for wall/basal nodes
     index_t boundary = invalid_index; ///< 0-based wall / basal surface id, for wall/basal nodes
+    real area = 0; ///< tributary area on its surface, m2, for basal nodes (0 for the others)
 };
 
 class ParticleCloud {
@@ -50,6 +51,8 @@ public:
     std::span<Vec3> normal() { return normal_; }
     std::span<const Vec3> normal() const { return normal_; }
     std::span<const index_t> boundary() const { return boundary_; }
+    std::span<real> area() { return area_; }
+    std::span<const real> area() const { return area_; }
 
     [[nodiscard]] bool is_fixed(index_t i) const { return model::is_fixed(flags_[i]); }
     [[nodiscard]] bool has(index_t i, NodeFlag f) const { return model::has(flags_[i], f); }
@@ -70,6 +73,7 @@ private:
     std::vector<real> volume_;
     std::vector<Vec3> normal_;
     std::vector<index_t> boundary_;
+    std::vector<real> area_;
 
     /// Applies f to every array: the one place that lists them all.
     template <typename F>
@@ -82,6 +86,7 @@ private:
         f(volume_);
         f(normal_);
         f(boundary_);
+        f(area_);
     }
 };
 

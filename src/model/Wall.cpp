@@ -3,15 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/SlidingSurface.hpp"
 #include "model/surface_sampling.hpp"
 
 namespace frana::model {
-
-namespace {
-
-int intervals(real length, real h) {
-    return std::max(1, static_cast<int>(std::lround(length / h)));
-}
 
 bool in_solid(const BoxWall& w, const Vec3& p, real tol) {
     const Box& b = w.box;
@@ -64,6 +59,12 @@ bool push_out(const MeshWall& w, Vec3& p, Vec3& v, real inset) {
         if (!w.surface->in_solid(p, 0)) break;
     }
     return true;
+}
+
+namespace {
+
+int intervals(real length, real h) {
+    return std::max(1, static_cast<int>(std::lround(length / h)));
 }
 
 index_t sample(const BoxWall& w, real h, index_t id, ParticleCloud& cloud) {
@@ -142,15 +143,31 @@ index_t sample_wall(const Wall& wall, real h, index_t wall_id, ParticleCloud& cl
     return std::visit([&](const auto& g) { return sample(g, h, wall_id, cloud); }, wall.geometry);
 }
 
-bool Solids::push_out(Vec3& p, Vec3& v, real inset) const {
-    bool moved = false;
-    for (const Wall& w : walls_) moved = model::push_out(w, p, v, inset) || moved;
+Solids::Solids() = default;
+Solids::Solids(std::vector<Wall> walls, real tolerance)
+    : walls_(std::move(walls)), tolerance_(tolerance) {}
+Solids::Solids(std::vector<Wall> walls, std::vector<SlidingSurface> surfaces, real tolerance)
+    : walls_(std::move(walls)), surfaces_(std::move(surfaces)), tolerance_(tolerance) {}
+Solids::Solids(const Solids&) = default;
+Solids::Solids(Solids&&) noexcept = default;
+Solids& Solids::operator=(const Solids&) = default;
+Solids& Solids::operator=(Solids&&) noexcept = default;
+Solids::~Solids() = default;
+
+unsigned Solids::push_out(Vec3& p, Vec3& v, real inset) const {
+    unsigned moved = 0;
+    for (const Wall& w : walls_)
+        if (model::push_out(w, p, v, inset)) moved |= pushed_out_of_wall;
+    for (const SlidingSurface& s : surfaces_)
+        if (model::push_out(s, p, v, inset)) moved |= pushed_out_of_surface;
     return moved;
 }
 
 bool Solids::contains(const Vec3& p) const {
     return std::any_of(walls_.begin(), walls_.end(),
-                       [&](const Wall& w) { return in_solid(w, p, tolerance_); });
+                       [&](const Wall& w) { return in_solid(w, p, tolerance_); }) ||
+           std::any_of(surfaces_.begin(), surfaces_.end(),
+                       [&](const SlidingSurface& s) { return below(s, p, tolerance_); });
 }
 
 } // namespace frana::model

@@ -48,6 +48,10 @@ struct Wall {
 
 /// True if p lies in the wall's solid, farther than `tol` beyond its surface.
 [[nodiscard]] bool in_solid(const Wall& wall, const Vec3& p, real tol);
+// The same per geometry (sliding surfaces share the plane's and the mesh's).
+[[nodiscard]] bool in_solid(const BoxWall& wall, const Vec3& p, real tol);
+[[nodiscard]] bool in_solid(const PlaneWall& wall, const Vec3& p, real tol);
+[[nodiscard]] bool in_solid(const MeshWall& wall, const Vec3& p, real tol);
 
 /// If p lies in the wall's solid, moves it back to `inset` in front of the wall's surface and
 /// cancels the velocity component that points into the wall (a particle never ends inside a
@@ -55,6 +59,9 @@ struct Wall {
 /// with. A mesh wall puts p at `inset` from the nearest surface point along the pseudo-normal
 /// there. Returns true if p was moved.
 bool push_out(const Wall& wall, Vec3& p, Vec3& v, real inset);
+bool push_out(const BoxWall& wall, Vec3& p, Vec3& v, real inset);
+bool push_out(const PlaneWall& wall, Vec3& p, Vec3& v, real inset);
+bool push_out(const MeshWall& wall, Vec3& p, Vec3& v, real inset);
 
 /// Appends the wall's nodes at spacing close to h (each side of a box or plane divided into
 /// round(L/h) equal intervals, at least one; a mesh as surface_sampling.hpp says), flagged
@@ -62,20 +69,38 @@ bool push_out(const Wall& wall, Vec3& p, Vec3& v, real inset);
 /// of nodes added.
 index_t sample_wall(const Wall& wall, real h, index_t wall_id, ParticleCloud& cloud);
 
-/// Every solid a kept tet or a particle must stay out of: walls now, sliding surfaces later.
+struct SlidingSurface; // model/SlidingSurface.hpp, which includes this header
+
+/// Bits of Solids::push_out()'s result: what p was moved out of.
+inline constexpr unsigned pushed_out_of_wall = 1, pushed_out_of_surface = 2;
+
+/// Every solid a kept tet or a particle must stay out of: the walls' solids and the regions
+/// below the sliding surfaces. SlidingSurface is only declared here (its header includes this
+/// one), so the special members are defined in Wall.cpp, where it is complete. The surfaces
+/// must have a geometry: a GisSurface is replaced by its height field before it gets here.
 class Solids {
 public:
-    Solids() = default;
-    Solids(std::vector<Wall> walls, real tolerance)
-        : walls_(std::move(walls)), tolerance_(tolerance) {}
+    Solids();
+    Solids(std::vector<Wall> walls, real tolerance);
+    Solids(std::vector<Wall> walls, std::vector<SlidingSurface> surfaces, real tolerance);
+    Solids(const Solids&);
+    Solids(Solids&&) noexcept;
+    Solids& operator=(const Solids&);
+    Solids& operator=(Solids&&) noexcept;
+    ~Solids();
+
+    /// True if p lies in a wall's solid or below a sliding surface, by more than tolerance().
     [[nodiscard]] bool contains(const Vec3& p) const;
-    /// push_out() against every wall; returns true if p was moved.
-    bool push_out(Vec3& p, Vec3& v, real inset) const;
+    /// push_out() against every wall, then every sliding surface; returns the bits
+    /// pushed_out_of_wall and pushed_out_of_surface of what p was moved out of (0: not moved).
+    unsigned push_out(Vec3& p, Vec3& v, real inset) const;
     [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
+    [[nodiscard]] const std::vector<SlidingSurface>& surfaces() const { return surfaces_; }
     [[nodiscard]] real tolerance() const { return tolerance_; }
 
 private:
     std::vector<Wall> walls_;
+    std::vector<SlidingSurface> surfaces_;
     real tolerance_ = 0;
 };
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <variant>
 
 #include <fmt/format.h>
@@ -141,22 +142,70 @@ BlockPoints block_points(const Block& block, real h) {
 }
 
 Solids case_solids(const CaseSpec& spec) {
+    std::vector<SlidingSurface> surfaces;
+    for (const SlidingSurface& s : spec.basal)
+        if (!std::holds_alternative<GisSurface>(s.geometry)) surfaces.push_back(s);
     // A centroid on a wall face is not inside the wall: allow a millionth of h.
-    return {spec.walls, 1e-6 * spec.numerics.spacing};
+    return {spec.walls, std::move(surfaces), 1e-6 * spec.numerics.spacing};
 }
 
 ParticleCloud seed_particles(const CaseSpec& spec) {
     const real h = spec.numerics.spacing;
     ParticleCloud cloud;
     const Solids solids = case_solids(spec);
+    const real tol = solids.tolerance();
     const real clearance = seeding_clearance * h;
     const auto is_mesh = [](const Wall& w) { return std::holds_alternative<MeshWall>(w.geometry); };
-    for (std::size_t w = 0; w < spec.walls.size(); ++w)
-        if (!is_mesh(spec.walls[w])) sample_wall(spec.walls[w], h, static_cast<index_t>(w), cloud);
+    const auto has_geometry = [](const SlidingSurface& s) {
+        return !std::holds_alternative<GisSurface>(s.geometry);
+    };
+    /// True if p is below one of the first `count` sliding surfaces.
+    const auto below_surface = [&](const Vec3& p, std::size_t count) {
+        for (std::size_t s = 0; s < count; ++s)
+            if (has_geometry(spec.basal[s]) && below(spec.basal[s], p, tol)) return true;
+        return false;
+    };
     PointGrid grid(h);
-    for (index_t i = 0; i < cloud.size(); ++i) grid.insert(cloud.position()[i], i);
-    // Mesh walls come last and give way to the others: no node inside another wall's solid or
-    // within the clearance of a node already placed (an obstacle standing on a tank's floor).
+    const auto take = [&](const ParticleCloud& nodes, index_t i) {
+        NodeInit node;
+        node.position = nodes.position()[i];
+        node.flags = nodes.flags()[i];
+        node.normal = nodes.normal()[i];
+        node.boundary = nodes.boundary()[i];
+        node.area = nodes.area()[i];
+        grid.insert(node.position, cloud.add(node));
+    };
+    // Box and plane walls first, in the order of the file; where two meet (a lid on a side
+    // wall), the later one leaves out the nodes of the common edge that the earlier one has.
+    for (std::size_t w = 0; w < spec.walls.size(); ++w) {
+        if (is_mesh(spec.walls[w])) continue;
+        ParticleCloud nodes;
+        sample_wall(spec.walls[w], h, static_cast<index_t>(w), nodes);
+        for (index_t i = 0; i < nodes.size(); ++i)
+            if (!grid.any_within(nodes.position()[i], clearance)) take(nodes, i);
+    }
+    // Sliding surfaces next, each giving way to the walls and to the surfaces before it: no node
+    // inside a wall, below an earlier surface, or within the clearance of a node already placed
+    // (a ramp meeting a floor has one row of nodes along their common edge).
+    for (std::size_t s = 0; s < spec.basal.size(); ++s) {
+        if (!has_geometry(spec.basal[s])) continue;
+        ParticleCloud nodes;
+        try {
+            sample_sliding_surface(spec.basal[s], h, static_cast<index_t>(s), nodes);
+        } catch (const std::invalid_argument& e) { // a height field far from the spacing
+            throw InputError(fmt::format("{}: {}", spec.file.string(), e.what()));
+        }
+        for (index_t i = 0; i < nodes.size(); ++i) {
+            const Vec3& p = nodes.position()[i];
+            const bool in_wall = std::any_of(spec.walls.begin(), spec.walls.end(),
+                                             [&](const Wall& w) { return in_solid(w, p, tol); });
+            if (in_wall || below_surface(p, s) || grid.any_within(p, clearance)) continue;
+            take(nodes, i);
+        }
+    }
+    // Mesh walls come last and give way to the others: no node inside another wall's solid,
+    // below a sliding surface or within the clearance of a node already placed (an obstacle
+    // standing on a tank's floor).
     for (std::size_t w = 0; w < spec.walls.size(); ++w) {
         if (!is_mesh(spec.walls[w])) continue;
         ParticleCloud nodes;
@@ -165,14 +214,11 @@ ParticleCloud seed_particles(const CaseSpec& spec) {
             const Vec3& p = nodes.position()[i];
             bool inside_other = false;
             for (std::size_t o = 0; o < spec.walls.size() && !inside_other; ++o)
-                inside_other = o != w && in_solid(spec.walls[o], p, solids.tolerance());
-            if (inside_other || grid.any_within(p, clearance)) continue;
-            NodeInit node;
-            node.position = p;
-            node.flags = nodes.flags()[i];
-            node.normal = nodes.normal()[i];
-            node.boundary = nodes.boundary()[i];
-            grid.insert(p, cloud.add(node));
+                inside_other = o != w && in_solid(spec.walls[o], p, tol);
+            if (inside_other || below_surface(p, spec.basal.size()) ||
+                grid.any_within(p, clearance))
+                continue;
+            take(nodes, i);
         }
     }
 
@@ -197,9 +243,11 @@ ParticleCloud seed_particles(const CaseSpec& spec) {
             ++added;
         }
         if (added == 0)
-            throw_input_error(spec.file.string(), fmt::format("block[{}]", b + 1),
-                              "has no particle left after clipping by walls and earlier blocks",
-                              "a block that overlaps the fluid region of the walls");
+            throw_input_error(
+                spec.file.string(), fmt::format("block[{}]", b + 1),
+                "has no particle left after clipping by walls, sliding surfaces and "
+                "earlier blocks",
+                "a block that overlaps the fluid region above the walls and surfaces");
     }
     return cloud;
 }

@@ -1,10 +1,17 @@
 #pragma once
-// The initial particles of a case: wall nodes sampled from the walls, then each block filled
-// with particles at spacing h. Blocks are clipped (DESIGN.md section 5): no particle inside a
-// wall, none within half a spacing of an existing node (the wall nodes serve there), and none
-// inside an earlier block. Box and plane walls are sampled first, then mesh walls, whose nodes
-// are clipped the same way by the other walls (none inside another wall's solid, none within
-// half a spacing of a node already placed).
+// The initial particles of a case: wall nodes sampled from the walls, basal nodes from the
+// sliding surfaces, then each block filled with particles at spacing h. Order and clipping
+// (DESIGN.md section 5):
+// 1. box and plane walls;
+// 2. each [[basal]] surface (flag basal, boundary id = its 0-based index in CaseSpec::basal,
+//    with normal and tributary area), without the nodes inside a wall's solid, below an earlier
+//    surface or within seeding_clearance * h of a node already placed (two surfaces meeting);
+// 3. mesh walls, without the nodes inside another wall's solid, below a surface or within the
+//    clearance of a node already placed;
+// 4. blocks: no particle inside a wall or below a surface, none within the clearance of an
+//    existing node (the wall and basal nodes serve there), and none inside an earlier block.
+// The [gis] sliding surface (GisSurface) has no geometry here and is left out; `frana prepare`
+// builds its nodes.
 #include "model/CaseSpec.hpp"
 #include "model/ParticleCloud.hpp"
 
@@ -16,7 +23,8 @@ inline constexpr real seeding_clearance = 0.5;
 /// Builds the cloud; throws InputError naming block[i] when a block ends up with no particle.
 ParticleCloud seed_particles(const CaseSpec& spec);
 
-/// The solids of a case (its walls), with the geometric tolerance the mesher uses.
+/// The solids of a case: its walls and its sliding surfaces (in the order of CaseSpec::basal,
+/// GisSurface ones left out), with the geometric tolerance the mesher uses.
 Solids case_solids(const CaseSpec& spec);
 
 /// Lattice points of one block before clipping, with nodal volumes (exposed for tests).

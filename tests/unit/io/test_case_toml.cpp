@@ -2,10 +2,12 @@
 #include <fstream>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../test_folder.hpp"
 #include "core/error.hpp"
 #include "io/case_toml.hpp"
 
@@ -717,18 +719,181 @@ TEST(CaseToml, WallGeometryIsCheckedPerKind) {
     expect_error_at(error_of(p), "wall[1]");
 }
 
-TEST(CaseToml, BasalTakesOnlyTheGisSurfaceAndGisExcludesBlocks) {
+TEST(CaseToml, GisExcludesBlocks) {
     Parts p;
-    p.tail = "[[basal]]\nslip = []\n";
-    expect_error_at(error_of(p), "basal[1].surface");
-    p.tail = "[[basal]]\nsurface = \"gis\"\n";
-    EXPECT_THAT(error_of(p), HasSubstr("basal[1].surface: \"gis\" needs a [gis] section"));
-    p.tail = "[[basal]]\nplane = {point = [0, 0, 0], normal = [0, 0, 1]}\n";
-    EXPECT_THAT(error_of(p), HasSubstr("basal[1].plane: is not supported by this version"));
     p.tail = "[gis]\ndem = \"dem.tif\"\nspacing = 0.01\n";
     EXPECT_EQ(error_of(p), case_file.string() +
                                ": block: [[block]] cannot be combined with [gis] (expected "
                                "[[gis.release]] or [[gis.reservoir]])");
+}
+
+namespace {
+/// Parts with a second material (sand) and `basal` as the [[basal]] entries.
+Parts with_basal(const std::string& basal) {
+    Parts p;
+    p.materials += "[[material]]\nname = \"sand\"\nmodel = \"frictional\"\ndensity = 1400\n"
+                   "viscosity = 1\nfriction_angle = 30\n";
+    p.tail = basal;
+    return p;
+}
+
+const std::string both_laws = "slip = [{material = \"sand\", h_slip = 0.04, friction_angle = "
+                              "28}, {material = \"water\", h_slip = 0, friction_angle = 0}]\n";
+const std::string floor_plane = "plane = {point = [0, 0, 0], normal = [0, 0, 2]}\n"
+                                "extent = [[0, 0], [2, 0.1]]\n";
+} // namespace
+
+TEST(CaseToml, BasalPlaneIsReadWithItsLaws) {
+    const fm::CaseSpec spec = parse(with_basal("[[basal]]\n" + floor_plane + both_laws));
+    ASSERT_EQ(spec.basal.size(), 1U);
+    const fm::SlidingSurface& b = spec.basal[0];
+    EXPECT_EQ(b.name, "basal[1]");
+    const auto* plane = std::get_if<fm::PlaneWall>(&b.geometry);
+    ASSERT_NE(plane, nullptr);
+    EXPECT_EQ(plane->normal, frana::Vec3::UnitZ());
+    EXPECT_EQ(plane->hi[0], 2);
+    ASSERT_EQ(b.slip.size(), 2U);
+    const fm::SlipLaw* sand = b.law(spec.materials.find("sand"));
+    ASSERT_NE(sand, nullptr);
+    EXPECT_EQ(sand->h_slip, 0.04);
+    EXPECT_EQ(sand->friction_angle, 28);
+    EXPECT_EQ(b.law(spec.materials.find("water"))->h_slip, 0);
+}
+
+TEST(CaseToml, BadBasalSurfacesNameTheirKey) {
+    const std::string ok = "[[basal]]\n" + floor_plane + both_laws;
+    const auto expect = [&](const std::string& basal, const std::string& key,
+                            const std::string& text) {
+        const std::string message = error_of(with_basal(basal));
+        expect_error_at(message, key);
+        EXPECT_THAT(message, HasSubstr(text)) << message;
+    };
+    expect("[[basal]]\n" + both_laws, "basal[1]", "no geometry");
+    expect("[[basal]]\n" + floor_plane + "mesh = \"a.obj\"\n" + both_laws, "basal[1]",
+           "more than one geometry");
+    expect("[[basal]]\ndem = \"dem.tif\"\n" + both_laws, "basal[1].dem", "[gis] section");
+    expect("[[basal]]\nsurface = \"gis\"\n" + both_laws, "basal[1].surface", "needs a [gis]");
+    expect("[[basal]]\nmesh = \"a.obj\"\nextent = [[0, 0], [1, 1]]\n" + both_laws,
+           "basal[1].extent", "extent only with plane");
+    expect("[[basal]]\nplane = {point = [0, 0, 0], normal = [0, 0, 1]}\n" + both_laws,
+           "basal[1].extent", "missing required key");
+    expect("[[basal]]\nplane = {point = [0, 0, 0], normal = [0, 0.1, -1]}\n"
+           "extent = [[0, 0], [1, 1]]\n" +
+               both_laws,
+           "basal[1].plane.normal", "points along gravity");
+    expect("[[basal]]\n" + floor_plane + "slp = []\n" + both_laws, "basal[1].slp", "unknown key");
+    // The second surface, its first law.
+    expect(ok + "[[basal]]\n" + floor_plane +
+               "slip = [{material = \"sand\", h_slip = -1, friction_angle = 28}]\n",
+           "basal[2].slip[1].h_slip", ">= 0");
+    expect("[[basal]]\n" + floor_plane +
+               "slip = [{material = \"sand\", h_slip = 0, friction_angle = 90}, "
+               "{material = \"water\", h_slip = 0, friction_angle = 0}]\n",
+           "basal[1].slip[1].friction_angle", "[0, 90)");
+    expect("[[basal]]\n" + floor_plane +
+               "slip = [{material = \"mud\", h_slip = 0, friction_angle = 0}]\n",
+           "basal[1].slip[1].material", "unknown material \"mud\"");
+    expect("[[basal]]\n" + floor_plane +
+               "slip = [{material = \"sand\", h_slip = 0, friction_angle = 0}, "
+               "{material = \"sand\", h_slip = 1, friction_angle = 0}]\n",
+           "basal[1].slip[2].material", "basal[1].slip[1]");
+    expect("[[basal]]\n" + floor_plane +
+               "slip = [{material = \"sand\", h_slip = 0, friction_angle = 0}]\n",
+           "basal[1].slip", "no law for material \"water\"");
+    expect("[[basal]]\n" + floor_plane, "basal[1].slip", "h_slip = 0");
+    expect("[[basal]]\nmesh = \"chute.obj\"\n" + both_laws, "basal[1].mesh",
+           "cases/test/chute.obj: cannot read");
+}
+
+namespace {
+/// A folder for the mesh files of [[basal]] mesh = "...", and the case beside them.
+class CaseTomlBasalMesh : public frana::test::TestFolder {
+protected:
+    /// Writes an OBJ of these vertices and faces (0-based indices).
+    void obj(const std::string& name, const std::vector<frana::Vec3>& v,
+             const std::vector<std::vector<int>>& faces) const {
+        std::ofstream out(dir_ / name);
+        for (const auto& x : v) out << "v " << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
+        for (const auto& f : faces) {
+            out << 'f';
+            for (int i : f) out << ' ' << i + 1;
+            out << '\n';
+        }
+    }
+    [[nodiscard]] std::string error_of(const std::string& mesh) const {
+        Parts p = with_basal("[[basal]]\nmesh = \"" + mesh + "\"\n" + both_laws);
+        try {
+            (void)fi::parse_case(p.text(), dir_ / "case.toml");
+        } catch (const frana::InputError& e) {
+            return e.what();
+        }
+        return "<no error>";
+    }
+    void expect_error(const std::string& mesh, const std::string& text) const {
+        const std::string message = error_of(mesh);
+        EXPECT_THAT(message, StartsWith((dir_ / "case.toml").string() + ": basal[1].mesh: "));
+        EXPECT_THAT(message, HasSubstr(text)) << message;
+        EXPECT_THAT(message, Not(HasSubstr("\n")));
+    }
+};
+
+/// The 3 x 3 grid of unit squares in the plane z = 0 as 9 quads, normals +z; quad (i, j) has
+/// corner (i, j); vertex i + 4 j is (i, j, 0).
+std::vector<frana::Vec3> grid_vertices() {
+    std::vector<frana::Vec3> v;
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) v.emplace_back(i, j, 0);
+    return v;
+}
+std::vector<int> quad(int i, int j) {
+    const int a = i + 4 * j;
+    return {a, a + 1, a + 5, a + 4};
+}
+} // namespace
+
+TEST_F(CaseTomlBasalMesh, ADiscIsReadRelativeToTheCase) {
+    std::vector<std::vector<int>> faces;
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) faces.push_back(quad(i, j));
+    obj("floor.obj", grid_vertices(), faces);
+    EXPECT_EQ(error_of("floor.obj"), "<no error>");
+    Parts p = with_basal("[[basal]]\nmesh = \"floor.obj\"\n" + both_laws);
+    const fm::CaseSpec spec = fi::parse_case(p.text(), dir_ / "case.toml");
+    const auto* mesh = std::get_if<fm::MeshWall>(&spec.basal.at(0).geometry);
+    ASSERT_NE(mesh, nullptr);
+    EXPECT_EQ(mesh->file, dir_ / "floor.obj");
+    EXPECT_EQ(mesh->surface->area(), 9);
+}
+
+TEST_F(CaseTomlBasalMesh, HolesPiecesClosedAndDownwardSurfacesAreRefused) {
+    std::vector<std::vector<int>> ring, two, down;
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+            if (i != 1 || j != 1) ring.push_back(quad(i, j)); // the middle square left out
+            if (j != 1) two.push_back(quad(i, j));            // two strips, apart
+            auto q = quad(i, j);
+            down.push_back({q[0], q[3], q[2], q[1]});
+        }
+    obj("ring.obj", grid_vertices(), ring);
+    expect_error("ring.obj", "1 component(s) with 2 rim loop(s)");
+    obj("two.obj", grid_vertices(), two);
+    expect_error("two.obj", "2 component(s) with 2 rim loop(s)");
+    obj("down.obj", grid_vertices(), down);
+    expect_error("down.obj", "reverse the triangles' orientation");
+    std::vector<std::vector<int>> bad = {quad(0, 0), quad(1, 0)};
+    bad[1] = {bad[1][0], bad[1][3], bad[1][2], bad[1][1]};
+    obj("flipped.obj", grid_vertices(), bad);
+    expect_error("flipped.obj", "not consistently oriented");
+    // A closed box: no rim.
+    std::vector<frana::Vec3> cube;
+    for (int k = 0; k < 2; ++k)
+        for (int j = 0; j < 2; ++j)
+            for (int i = 0; i < 2; ++i) cube.emplace_back(i, j, k);
+    obj("cube.obj", cube,
+        {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}});
+    expect_error("cube.obj", "0 rim loop(s)");
+    std::ofstream(dir_ / "broken.stl") << "solid x\nfacet nonsense\n";
+    expect_error("broken.stl", "broken.stl");
 }
 
 namespace {

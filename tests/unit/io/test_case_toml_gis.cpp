@@ -1,6 +1,7 @@
 // The [gis] section and [[basal]] surface = "gis" of a case file.
 #include <filesystem>
 #include <string>
+#include <variant>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -116,7 +117,7 @@ TEST(CaseTomlGis, EveryKeyIsReadAndPathsAreRelativeToTheCase) {
     EXPECT_EQ(g.observations.figures[1].first, "max_runup_elevation");
     EXPECT_EQ(g.observations.source, "survey 1963");
     ASSERT_EQ(spec.basal.size(), 1U);
-    EXPECT_EQ(spec.basal[0].surface, "gis");
+    EXPECT_TRUE(std::holds_alternative<fm::GisSurface>(spec.basal[0].geometry));
     EXPECT_EQ(spec.basal[0].slip[0].h_slip, 0.5);
     EXPECT_TRUE(spec.blocks.empty());
 }
