@@ -13,6 +13,10 @@ namespace frana::fem {
 
 struct CsrMatrix {
     index_t rows = 0;
+    /// Unknowns per node: 1 for a scalar field, 3 for a velocity stored node-major (rows
+    /// 3 a .. 3 a + 2 are the components of node a). Preconditioners may treat the diagonal
+    /// blocks of that size as one (block Jacobi, systems AMG).
+    index_t block_size = 1;
     std::vector<index_t> row_start; ///< size rows + 1
     std::vector<index_t> column;    ///< sorted within each row
     std::vector<real> value;

@@ -38,6 +38,8 @@ solve::FractionalStepParams fractional_step_params(const model::CaseSpec& spec) 
     p.picard_max = spec.numerics.picard_max;
     p.picard_tol = spec.numerics.picard_tol;
     p.regularisation = spec.numerics.N;
+    p.slip_regularisation = spec.numerics.N_slip;
+    p.penalty = spec.numerics.penalty;
     // "auto": CG + Jacobi for the momentum systems (cheap to set up, few iterations from the
     // last iterate), CG + BoomerAMG for the pressure (iterations independent of the mesh
     // size), as bench/bench_solvers measured at 100k nodes.
@@ -166,7 +168,8 @@ Simulation::Simulation(model::CaseSpec spec, model::ParticleCloud cloud, model::
     for (std::size_t k = 0; k < spec_.walls.size(); ++k)
         if (spec_.walls[k].slip)
             throw_input_error(spec_.file.string(), fmt::format("wall[{}].slip", k + 1),
-                              "free-slip walls are not available yet", "slip = false (no-slip)");
+                              "free-slip walls are not available yet",
+                              "slip = false (no-slip), or a [[basal]] surface with a slip law");
     if (spec_.numerics.solver != "auto") {
         const auto names = solve::linear_solver_names();
         if (std::find(names.begin(), names.end(), spec_.numerics.solver) == names.end())
@@ -211,13 +214,15 @@ RunSummary Simulation::run() {
                                             (options_.out / "vtk").string(), ec.message()));
     }
 
-    solve::FractionalStep scheme(fractional_step_params(spec_), materials, spec_.walls);
+    solve::FractionalStep scheme(fractional_step_params(spec_), materials, spec_.walls,
+                                 spec_.basal);
     ProbeSet probes(spec_);
     mesh::AddRemoveParams add_remove{h, spec_.numerics.r_min, spec_.numerics.r_max};
 
     std::string steps_header =
         "step,time,dt,picard,picard_change,momentum_iterations,pressure_iterations,nodes,"
-        "isolated,added,removed,pushed_out,volume_remeshed,volume_moved";
+        "isolated,added,removed,pushed_out,pushed_out_terrain,basal_active,basal_slipping,"
+        "volume_remeshed,volume_moved";
     for (const auto& m : materials) steps_header += ",volume." + m.name;
     steps_header += ",t_mesh,t_assembly,t_solve,t_output";
 
@@ -446,9 +451,10 @@ RunSummary Simulation::run() {
             remesh = counts.added > 0 || counts.removed > 0;
 
             std::string row = fmt::format(
-                "{},{:.9g},{:.6g},{},{:.3g},{},{},{},{},{},{},{}", step, t, dt_step,
+                "{},{:.9g},{:.6g},{},{:.3g},{},{},{},{},{},{},{},{},{},{}", step, t, dt_step,
                 r.picard_iterations, r.picard_change, r.momentum_iterations, r.pressure_iterations,
-                active, isolated, counts.added, counts.removed, r.pushed_out_of_walls);
+                active, isolated, counts.added, counts.removed, r.pushed_out_of_walls,
+                r.pushed_out_of_surfaces, r.basal_nodes, r.slipping_nodes);
             row += fmt::format(",{:.9g},{:.9g}", volume_remeshed, volume_moved);
             for (real v : volumes) row += fmt::format(",{:.9g}", v);
             row += fmt::format(",{:.4g},{:.4g},{:.4g},{:.4g}", t_mesh, r.assembly_seconds,

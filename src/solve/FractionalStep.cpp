@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <numbers>
 #include <utility>
+#include <variant>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
@@ -63,14 +65,37 @@ std::pair<real, real> squared_norms(const std::array<Field, 3>& a, const std::ar
         });
 }
 
+/// The surfaces with a geometry (a [gis] surface has none until the case is prepared).
+std::vector<model::SlidingSurface> geometric_surfaces(const std::vector<model::SlidingSurface>& s) {
+    std::vector<model::SlidingSurface> out;
+    for (const auto& surface : s)
+        if (!std::holds_alternative<model::GisSurface>(surface.geometry)) out.push_back(surface);
+    return out;
+}
+
 } // namespace
 
 FractionalStep::FractionalStep(FractionalStepParams params, const model::MaterialTable& materials,
-                               std::vector<model::Wall> walls)
-    : params_(std::move(params)), materials_(materials), walls_(walls),
-      solids_(std::move(walls), 0.0), momentum_solver_(make_linear_solver(params_.solver)),
+                               std::vector<model::Wall> walls,
+                               std::vector<model::SlidingSurface> surfaces)
+    : params_(std::move(params)), materials_(materials), walls_(walls), surfaces_(surfaces),
+      solids_(std::move(walls), geometric_surfaces(surfaces), 0.0),
+      momentum_solver_(make_linear_solver(params_.solver)),
       pressure_solver_(make_linear_solver(
-          params_.pressure_solver.empty() ? params_.solver : params_.pressure_solver)) {}
+          params_.pressure_solver.empty() ? params_.solver : params_.pressure_solver)) {
+    slip_.resize(surfaces_.size());
+    for (std::size_t s = 0; s < surfaces_.size(); ++s) {
+        slip_[s].resize(static_cast<std::size_t>(materials_.size()));
+        for (const model::SlipLaw& law : surfaces_[s].slip) {
+            Slip& e = slip_[s][law.material];
+            e.defined = true;
+            e.h_slip = law.h_slip;
+            e.tan_phi = std::tan(law.friction_angle * std::numbers::pi / 180.0);
+            e.basal_material = materials_[law.material];
+            e.basal_material.friction_angle = law.friction_angle;
+        }
+    }
+}
 
 SolveReport FractionalStep::initial_pressure(model::ParticleCloud& cloud,
                                              const mesh::TetMesh& mesh) {
@@ -115,7 +140,10 @@ SolveReport FractionalStep::initial_pressure(model::ParticleCloud& cloud,
 /// with a solved neighbour within a few edges has one. A wall node the flow has just reached
 /// would otherwise enter the incremental scheme with p^n = 0 under the water: its elements'
 /// gradient of p^n then drives the predictor, and the scheme spends the step undoing it.
-void FractionalStep::carry_pressure_to_new_nodes(const model::ParticleCloud& cloud) {
+/// A basal node the flow has just reached takes the neighbours' mean velocity too (in its
+/// tangent plane): as an Eulerian node its v^n is the velocity of the material at that point,
+/// which is the arriving flow's, not rest.
+void FractionalStep::carry_state_to_new_nodes(const model::ParticleCloud& cloud) {
     const index_t n = dofs_.size();
     known_.resize(static_cast<std::size_t>(n));
     const index_t unknown_at_start = tbb::parallel_reduce(
@@ -130,17 +158,20 @@ void FractionalStep::carry_pressure_to_new_nodes(const model::ParticleCloud& clo
         std::plus<>());
     carry_sum_.resize(known_.size());
     carry_count_.resize(known_.size());
+    for (auto& c : carry_velocity_) c.resize(known_.size());
     index_t unknown = unknown_at_start;
     for (int sweep = 0; sweep < 4 && unknown > 0; ++sweep) {
         // Sums over the known neighbours, each counted once per tet they share with the node.
         parallel_for(n, [&](index_t eq) {
             carry_sum_[eq] = 0;
             carry_count_[eq] = 0;
+            for (auto& c : carry_velocity_) c[eq] = 0;
             if (known_[eq]) return;
             for (index_t slot : pattern_.row_slots(eq))
                 for (index_t other : pattern_.tet_equations(slot / 4))
                     if (known_[other]) {
                         carry_sum_[eq] += p_[other];
+                        for (int i = 0; i < 3; ++i) carry_velocity_[i][eq] += v_old_[i][other];
                         ++carry_count_[eq];
                     }
         });
@@ -152,6 +183,15 @@ void FractionalStep::carry_pressure_to_new_nodes(const model::ParticleCloud& clo
                     if (carry_count_[eq] > 0) {
                         p_[eq] = carry_sum_[eq] / carry_count_[eq];
                         known_[eq] = 1;
+                        const index_t node = dofs_.node(eq);
+                        if (cloud.has(node, model::NodeFlag::basal)) {
+                            const Vec3& normal = cloud.normal()[node];
+                            Vec3 v(carry_velocity_[0][eq], carry_velocity_[1][eq],
+                                   carry_velocity_[2][eq]);
+                            v /= carry_count_[eq];
+                            v -= v.dot(normal) * normal;
+                            for (int i = 0; i < 3; ++i) v_old_[i][eq] = v_iter_[i][eq] = v[i];
+                        }
                     } else {
                         ++u;
                     }
@@ -159,6 +199,139 @@ void FractionalStep::carry_pressure_to_new_nodes(const model::ParticleCloud& clo
                 return u;
             },
             std::plus<>());
+    }
+}
+
+void FractionalStep::classify_basal_nodes(const model::ParticleCloud& cloud, real h) {
+    const index_t n = dofs_.size();
+    basal_.clear();
+    basal_slot_.assign(static_cast<std::size_t>(n), invalid_index);
+    const auto mat = cloud.material();
+    for (index_t eq = 0; eq < n; ++eq) {
+        const index_t node = dofs_.node(eq);
+        if (!cloud.has(node, model::NodeFlag::basal)) continue;
+        const auto surface = static_cast<std::size_t>(cloud.boundary()[node]);
+        // No-slip if any material over the node has h_slip = 0 (or none slides over it).
+        bool slips = surface < slip_.size();
+        bool reached = false;
+        for (index_t slot : pattern_.row_slots(eq))
+            for (index_t other : pattern_.tet_equations(slot / 4)) {
+                const index_t v = dofs_.node(other);
+                if (cloud.is_fixed(v)) continue;
+                reached = true;
+                if (!slips) continue;
+                const Slip& law = slip_[surface][mat[v]];
+                if (!law.defined || law.h_slip <= 0) slips = false;
+            }
+        if (!slips || !reached) {
+            dirichlet_[eq] = 1; // wall_velocity_ is 0 there
+            continue;
+        }
+        BasalNode b;
+        b.eq = eq;
+        b.n = cloud.normal()[node];
+        // A node without a tributary area (a state written before areas were kept) gets the
+        // area of a lattice cell of the spacing.
+        b.area = cloud.area()[node] > 0 ? cloud.area()[node] : h * h;
+        b.surface = static_cast<index_t>(surface);
+        basal_slot_[eq] = static_cast<index_t>(basal_.size());
+        basal_.push_back(b);
+    }
+}
+
+void FractionalStep::update_slip_blocks() {
+    const real penalty = params_.penalty;
+    const real ns = params_.slip_regularisation;
+    parallel_for(static_cast<index_t>(basal_.size()), [&](index_t b) {
+        BasalNode& node = basal_[b];
+        const index_t eq = node.eq;
+        const Vec3 v(v_iter_[0][eq], v_iter_[1][eq], v_iter_[2][eq]);
+        const Eigen::Matrix3d nn = node.n * node.n.transpose();
+        const real u = (v - v.dot(node.n) * node.n).norm();
+        // The mean over the (tet, moving vertex) pairs at the node of each vertex's law: mu_b at
+        // the tet's strain rate and pressure over h_slip, and tan(phi_b).
+        real viscous = 0, tan_phi = 0;
+        int pairs = 0;
+        for (index_t slot : pattern_.row_slots(eq)) {
+            const index_t k = slot / 4;
+            for (index_t material : tet_material_[k]) {
+                if (material < 0) continue;
+                const Slip& law = slip_[node.surface][material];
+                viscous += model::effective_viscosity(law.basal_material, params_.regularisation,
+                                                      tet_[k].d2, tet_[k].p) /
+                           law.h_slip;
+                tan_phi += law.tan_phi;
+                ++pairs;
+            }
+        }
+        viscous /= pairs;
+        tan_phi /= pairs;
+        // p+ tan(phi_b) (1 - exp(-N_s u)) / u, whose limit at u -> 0 is p+ tan(phi_b) N_s.
+        const real x = ns * u;
+        const real threshold = x > 1e-12 ? -std::expm1(-x) / u : ns;
+        const real slip = viscous + std::max(p_[eq], 0.0) * tan_phi * threshold;
+        node.block = node.area * (penalty * nn + slip * (Eigen::Matrix3d::Identity() - nn));
+    });
+}
+
+void FractionalStep::build_momentum_pattern() {
+    const index_t n = dofs_.size();
+    pattern_.shape(momentum_matrix_[0]);
+    const fem::CsrMatrix& scalar = momentum_matrix_[0];
+    fem::CsrMatrix& A = momentum_system_;
+    A.rows = 3 * n;
+    A.block_size = 3;
+    A.row_start.resize(static_cast<std::size_t>(3 * n + 1));
+    A.row_start[0] = 0;
+    for (index_t eq = 0; eq < n; ++eq) {
+        const index_t length = scalar.row_start[eq + 1] - scalar.row_start[eq] +
+                               (basal_slot_[eq] != invalid_index ? 2 : 0);
+        for (int i = 0; i < 3; ++i) A.row_start[3 * eq + i + 1] = A.row_start[3 * eq + i] + length;
+    }
+    A.column.resize(static_cast<std::size_t>(A.row_start[3 * n]));
+    A.value.resize(A.column.size());
+    parallel_for(n, [&](index_t eq) {
+        const bool block = basal_slot_[eq] != invalid_index;
+        for (int i = 0; i < 3; ++i) {
+            index_t pos = A.row_start[3 * eq + i];
+            for (index_t k = scalar.row_start[eq]; k < scalar.row_start[eq + 1]; ++k) {
+                const index_t c = scalar.column[k];
+                if (c == eq && block)
+                    for (int j = 0; j < 3; ++j) A.column[pos++] = 3 * eq + j;
+                else
+                    A.column[pos++] = 3 * c + i;
+            }
+        }
+    });
+    system_rhs_.resize(static_cast<std::size_t>(3 * n));
+    system_solution_.resize(system_rhs_.size());
+    dirichlet_value_.resize(system_rhs_.size());
+    system_dirichlet_.resize(system_rhs_.size());
+    parallel_for(n, [&](index_t eq) {
+        for (int i = 0; i < 3; ++i) {
+            system_dirichlet_[3 * eq + i] = dirichlet_[eq];
+            dirichlet_value_[3 * eq + i] = wall_velocity_[i][eq];
+        }
+    });
+}
+
+void FractionalStep::fill_momentum_rows(index_t eq) {
+    fem::CsrMatrix& A = momentum_system_;
+    const index_t slot = basal_slot_[eq];
+    for (int i = 0; i < 3; ++i) {
+        const fem::CsrMatrix& scalar = momentum_matrix_[i];
+        const index_t r = 3 * eq + i;
+        index_t pos = A.row_start[r];
+        for (index_t k = scalar.row_start[eq]; k < scalar.row_start[eq + 1]; ++k) {
+            if (scalar.column[k] == eq && slot != invalid_index) {
+                for (int j = 0; j < 3; ++j)
+                    A.value[pos++] = (j == i ? scalar.value[k] : 0.0) + basal_[slot].block(i, j);
+            } else {
+                A.value[pos++] = scalar.value[k];
+            }
+        }
+        system_rhs_[r] = momentum_rhs_[i][eq];
+        fem::apply_dirichlet_row(A, r, system_rhs_, system_dirichlet_, dirichlet_value_);
     }
 }
 
@@ -182,20 +355,28 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
         for (auto& c : *f) c.resize(nn);
     for (Field* f : {&p_, &p_old_, &dp_, &mass_, &pressure_rhs_, &surface_increment_})
         f->resize(nn);
-    wall_.resize(nn);
+    fixed_.resize(nn);
+    dirichlet_.resize(nn);
     free_surface_.resize(nn);
     parallel_for(n, [&](index_t eq) {
         const index_t node = dofs_.node(eq);
         for (int i = 0; i < 3; ++i) v_old_[i][eq] = v_iter_[i][eq] = cloud.velocity()[node][i];
         p_[eq] = cloud.pressure()[node];
-        wall_[eq] = cloud.is_fixed(node);
+        fixed_[eq] = cloud.is_fixed(node);
+        dirichlet_[eq] = cloud.has(node, model::NodeFlag::wall);
         free_surface_[eq] = cloud.has(node, model::NodeFlag::free_surface);
         const bool moving_wall =
             cloud.has(node, model::NodeFlag::wall) && cloud.boundary()[node] >= 0;
         for (int i = 0; i < 3; ++i)
             wall_velocity_[i][eq] = moving_wall ? walls_[cloud.boundary()[node]].velocity[i] : 0.0;
     });
-    carry_pressure_to_new_nodes(cloud);
+    carry_state_to_new_nodes(cloud);
+    classify_basal_nodes(cloud, mesh.h);
+    build_momentum_pattern();
+    report.basal_nodes = 0;
+    for (index_t eq = 0; eq < n; ++eq)
+        report.basal_nodes += cloud.has(dofs_.node(eq), model::NodeFlag::basal) ? 1 : 0;
+    report.slipping_nodes = static_cast<index_t>(basal_.size());
     // Non-incremental (DESIGN.md 4, seed 4.50-4.52): the predictor sees no pressure and the
     // pressure is solved afresh, which gives P1/P1 its O(dt) pressure stabilisation. The
     // incremental variant keeps p^n in the predictor. p = 0 on the free surface: the
@@ -216,8 +397,14 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
         for (int a = 0; a < 4; ++a) tet_material_[k][a] = cloud.is_fixed(t[a]) ? -1 : mat[t[a]];
         tet_[k].rho = element_density(cloud, t, materials_);
         real sum = 0;
-        for (index_t eq : pattern_.tet_equations(k)) sum += p_old_[eq];
+        unsigned mask = 0;
+        for (int a = 0; a < 4; ++a) {
+            const index_t eq = pattern_.tet_equations(k)[a];
+            sum += p_old_[eq];
+            if (basal_slot_[eq] != invalid_index) mask |= 1U << a;
+        }
         loads_[k].p_old_sum = sum;
+        loads_[k].basal_mask = mask;
     });
     node_.resize(nn);
     node_load_.resize(nn);
@@ -231,7 +418,7 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
             NodeState& q = node_[eq];
             q.x = x0[node];
             for (int i = 0; i < 3; ++i) {
-                if (!wall_[eq]) q.x[i] += dt * v_iter_[i][eq];
+                if (!fixed_[eq]) q.x[i] += dt * v_iter_[i][eq];
                 q.v[i] = v_iter_[i][eq];
             }
             q.p = p_[eq];
@@ -261,6 +448,9 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                     ++moving;
                 }
             e.mu = m / moving;
+            e.d2 = d.squaredNorm();
+            e.p = p_e;
+            loads_[k].gradient_diagonal = h.diagonal();
             h.diagonal().setZero();
             loads_[k].coupling_gradient = h;
             if (stabilised) {
@@ -280,16 +470,21 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                 loads_[k].grad_p_old.setZero();
             }
         });
+        update_slip_blocks();
         // One pass over the rows for
         // - the three scalar momentum matrices M/dt + K_ii (the i != j coupling lagged) and the
         //   pressure matrix (1/rho + tau/dt) L;
         // - per node, the volume and the projection pi of grad p^n (volume-weighted mean of the
         //   element gradients), the lumped mass, and the right-hand sides of the momentum
-        //   predictor, M (v^n / dt + g) - (lagged coupling) + D^T p^n, with
-        //   (D^T q)_(b,i) = integral q dN_b/dx_i = |V|/4 dN_b/dx_i sum_a q_a;
-        // - the wall velocity of the momentum systems, eliminated row by row.
-        using Terms = fem::P1Pattern::RowTerms<4, 11>;
-        pattern_.assemble_rows<4, 11>(
+        //   predictor, M (v^n / dt + g) - (lagged coupling) + D^T p^n - K_c v^k, with
+        //   (D^T q)_(b,i) = integral q dN_b/dx_i = |V|/4 dN_b/dx_i sum_a q_a and the convective
+        //   term of an element with slipping basal nodes c (seed 5.28, c = v there, 0 at the
+        //   Lagrangian nodes) (K_c v)_a = integral rho N_a (c . grad) v
+        //   = rho grad v sum_c integral(N_a N_c) v_c, integral N_a N_c = |V| (1 + delta_ac) / 20;
+        // - the node-major momentum system from the three scalar rows and the slip blocks, with
+        //   the Dirichlet velocities eliminated row by row.
+        using Terms = fem::P1Pattern::RowTerms<4, 14>;
+        pattern_.assemble_rows<4, 14>(
             {&momentum_matrix_[0], &momentum_matrix_[1], &momentum_matrix_[2], &pressure_matrix_},
             [&](index_t k, index_t a) -> Terms {
                 const TetState& e = tet_[k];
@@ -315,31 +510,47 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                                            g(a, 2) * l.coupling_gradient(2, i));
                 const real q = 0.25 * vol * l.p_old_sum;
                 for (int i = 0; i < 3; ++i) t.vector[8 + i] = q * g(a, i);
+                if (l.basal_mask == 0) {
+                    t.vector.tail<3>().setZero();
+                    return t;
+                }
+                const auto& eqs = pattern_.tet_equations(k);
+                Vec3 carried = Vec3::Zero();
+                for (int b = 0; b < 4; ++b)
+                    if ((l.basal_mask >> b) & 1U)
+                        carried += ((b == a ? 2.0 : 1.0) * vol / 20.0) * node_[eqs[b]].v;
+                fem::Mat3 grad_v = l.coupling_gradient;
+                grad_v.diagonal() = l.gradient_diagonal;
+                t.vector.tail<3>() = -e.rho * (grad_v * carried);
                 return t;
             },
-            [&](index_t eq, const Eigen::Matrix<real, 11, 1>& s) {
+            [&](index_t eq, const Eigen::Matrix<real, 14, 1>& s) {
                 for (int i = 0; i < 3; ++i) projection_[i][eq] = s[1 + i] / s[0];
                 mass_[eq] = s[4];
-                for (int i = 0; i < 3; ++i) {
+                for (int i = 0; i < 3; ++i)
                     momentum_rhs_[i][eq] =
-                        s[4] * (v_old_[i][eq] / dt + gravity[i]) - s[5 + i] + s[8 + i];
-                    fem::apply_dirichlet_row(momentum_matrix_[i], eq, momentum_rhs_[i], wall_,
-                                             wall_velocity_[i]);
-                }
+                        s[4] * (v_old_[i][eq] / dt + gravity[i]) - s[5 + i] + s[8 + i] + s[11 + i];
+                fill_momentum_rows(eq);
             });
         report.assembly_seconds += clock.seconds();
 
-        // Momentum predictor, one scalar system per component, from the last iterate.
+        // Momentum predictor: the node-major system, from the last iterate.
         clock.restart();
-        for (int i = 0; i < 3; ++i) {
-            v_pred_[i] = v_iter_[i];
-            momentum_solver_->setup(momentum_matrix_[i]);
-            const auto r = momentum_solver_->solve(momentum_rhs_[i], v_pred_[i], params_.momentum);
+        parallel_for(n, [&](index_t eq) {
+            for (int i = 0; i < 3; ++i) system_solution_[3 * eq + i] = v_iter_[i][eq];
+        });
+        momentum_solver_->setup(momentum_system_);
+        {
+            const auto r = momentum_solver_->solve(system_rhs_, system_solution_, params_.momentum);
             if (!r.converged)
-                throw RuntimeFailure("momentum solve did not converge (component " +
-                                     std::to_string(i) + ")");
+                throw RuntimeFailure(
+                    "momentum solve did not converge: " + std::to_string(r.iterations) +
+                    " iterations, residual " + std::to_string(r.relative_residual));
             report.momentum_iterations += r.iterations;
         }
+        parallel_for(n, [&](index_t eq) {
+            for (int i = 0; i < 3; ++i) v_pred_[i][eq] = system_solution_[3 * eq + i];
+        });
         report.momentum_seconds += clock.seconds();
         report.solve_seconds += clock.seconds();
 
@@ -426,9 +637,14 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                 return Vec3(q * g.grad(a, 0), q * g.grad(a, 1), q * g.grad(a, 2));
             },
             [&](index_t eq, const Vec3& f) {
-                for (int i = 0; i < 3; ++i)
-                    v_new_[i][eq] =
-                        wall_[eq] ? v_pred_[i][eq] : v_pred_[i][eq] + dt * f[i] / mass_[eq];
+                Vec3 correction = Vec3::Zero();
+                if (!dirichlet_[eq]) {
+                    correction = (dt / mass_[eq]) * f;
+                    // No flux through a sliding surface: only the tangential part there.
+                    if (const index_t b = basal_slot_[eq]; b != invalid_index)
+                        correction -= correction.dot(basal_[b].n) * basal_[b].n;
+                }
+                for (int i = 0; i < 3; ++i) v_new_[i][eq] = v_pred_[i][eq] + correction[i];
             });
         report.assembly_seconds += clock.seconds();
 
@@ -451,23 +667,37 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
     });
     mark_solved(cloud);
     // Solids::push_out is const and keeps no state: nodes may be pushed out in parallel.
-    report.pushed_out_of_walls = tbb::parallel_reduce(
-        tbb::blocked_range<index_t>(0, cloud.size(), 2048), index_t{0},
-        [&](const tbb::blocked_range<index_t>& r, index_t pushed) {
+    using Pushed = std::pair<index_t, index_t>;
+    const Pushed pushed = tbb::parallel_reduce(
+        tbb::blocked_range<index_t>(0, cloud.size(), 2048), Pushed{0, 0},
+        [&](const tbb::blocked_range<index_t>& r, Pushed count) {
             for (index_t node = r.begin(); node != r.end(); ++node) {
-                if (cloud.is_fixed(node)) continue;
+                if (cloud.is_fixed(node)) {
+                    // A basal node the flow has left keeps no velocity (Eulerian: nothing there).
+                    if (cloud.has(node, model::NodeFlag::basal) &&
+                        dofs_.equation(node) == invalid_index)
+                        cloud.velocity()[node].setZero();
+                    continue;
+                }
                 if (dofs_.equation(node) == invalid_index) {
                     cloud.velocity()[node] += dt * gravity;
                     cloud.pressure()[node] = 0;
                 }
                 cloud.position()[node] += dt * cloud.velocity()[node];
-                // Back in front of the wall, a tenth of a spacing off its nodes.
-                if (solids_.push_out(cloud.position()[node], cloud.velocity()[node], 0.1 * mesh.h))
-                    ++pushed;
+                // Back in front of the wall or above the terrain, a tenth of a spacing off
+                // their nodes.
+                const unsigned moved =
+                    solids_.push_out(cloud.position()[node], cloud.velocity()[node], 0.1 * mesh.h);
+                if (moved & model::pushed_out_of_wall) ++count.first;
+                if (moved & model::pushed_out_of_surface) ++count.second;
             }
-            return pushed;
+            return count;
         },
-        std::plus<>());
+        [](Pushed a, Pushed b) {
+            return Pushed{a.first + b.first, a.second + b.second};
+        });
+    report.pushed_out_of_walls = pushed.first;
+    report.pushed_out_of_surfaces = pushed.second;
     return report;
 }
 

@@ -10,6 +10,19 @@
 // Laplacian weighted by 1/rho, B the body force. Wall nodes carry the wall's velocity
 // (no-slip). Element density and viscosity on mixed elements are the means over the
 // element's moving nodes.
+//
+// Basal slip (DESIGN.md 4, seed 5.18-5.39): basal nodes are Eulerian (they never move) and
+// their velocity is solved for. Their rows of the predictor get K_slip, the Navier slip law with
+// a pressure-dependent friction threshold and the no-flux penalty by nodal integration over the
+// node's tributary area A: in the nodal frame Q = (n, t1, t2), A diag(1/eps, 1/beta~, 1/beta~),
+// i.e. A [(1/eps) n n^T + (1/beta~) (I - n n^T)] in x, y, z, with 1/beta~ from the last Picard
+// iterate's slip velocity and pressure (the threshold linearised per iteration, seed 5.39).
+// That 3x3 block couples the components of the node, so the predictor is one node-major
+// system of 3 unknowns per node: the viscous coupling between components stays lagged (as
+// without basal nodes), the slip block is implicit. Elements with a basal node get the
+// convective term K_c (seed 5.28, c = v on basal nodes, 0 elsewhere), lagged with the viscous
+// coupling. The pressure correction at a basal node is tangential (no flux). A basal node whose
+// material has h_slip = 0 is no-slip: its velocity is 0.
 #include <array>
 #include <memory>
 #include <span>
@@ -22,6 +35,7 @@
 #include "mesh/TetMesh.hpp"
 #include "model/Material.hpp"
 #include "model/ParticleCloud.hpp"
+#include "model/SlidingSurface.hpp"
 #include "model/Wall.hpp"
 #include "solve/LinearSolver.hpp"
 
@@ -35,6 +49,8 @@ struct FractionalStepParams {
     std::string solver = "cg_jacobi"; ///< momentum systems (LinearSolver.hpp names)
     std::string pressure_solver;      ///< pressure systems; empty = `solver`
     real regularisation = 1000;       ///< N of the Bingham and frictional laws, s
+    real slip_regularisation = 1000;  ///< N_slip of the basal slip law, s/m
+    real penalty = 1e7;               ///< 1/eps of the basal no-flux penalty, Pa s/m
     /// Predictor with p^n and a solve for the increment, stabilised by the projection term
     /// below. false: the seed's non-incremental form (no pressure in the predictor).
     bool incremental = true;
@@ -58,16 +74,23 @@ struct StepReport {
     int momentum_iterations = 0;
     int pressure_iterations = 0;
     double assembly_seconds = 0;
-    double solve_seconds = 0;          ///< all linear solves, setups included
-    double momentum_seconds = 0;       ///< of which the momentum systems
-    double pressure_setup_seconds = 0; ///< of which the pressure preconditioner setups
-    index_t pushed_out_of_walls = 0;   ///< particles put back onto a wall after the move
+    double solve_seconds = 0;           ///< all linear solves, setups included
+    double momentum_seconds = 0;        ///< of which the momentum systems
+    double pressure_setup_seconds = 0;  ///< of which the pressure preconditioner setups
+    index_t pushed_out_of_walls = 0;    ///< particles put back onto a wall after the move
+    index_t pushed_out_of_surfaces = 0; ///< particles put back above a sliding surface
+    index_t basal_nodes = 0;            ///< active basal nodes (unknowns of the step)
+    index_t slipping_nodes = 0;         ///< of which with slip (h_slip > 0)
 };
 
 class FractionalStep {
 public:
+    /// `surfaces` are the case's sliding surfaces ([[basal]] in the order of the file: a basal
+    /// node's boundary id is its index there); their slip laws must cover every material that
+    /// reaches them.
     FractionalStep(FractionalStepParams params, const model::MaterialTable& materials,
-                   std::vector<model::Wall> walls);
+                   std::vector<model::Wall> walls,
+                   std::vector<model::SlidingSurface> surfaces = {});
 
     /// Advances the cloud by dt on `mesh` (the tessellation of the cloud's current
     /// positions): new velocities and pressures of the active nodes, moving nodes moved by
@@ -94,12 +117,17 @@ private:
         real rho = 0;              ///< element density
         real mu = 0;               ///< element viscosity
         real tau = 0;              ///< pressure stabilisation
+        real d2 = 0;               ///< d:d of the strain rate
+        real p = 0;                ///< mean pressure of the vertices
     };
     /// Per-tet terms of the right-hand sides, in the pattern's tet order.
     struct TetLoads {
         fem::Mat3 coupling_gradient; ///< grad v^k without its diagonal (lagged coupling)
         Vec3 grad_p_old;             ///< grad p^n
+        Vec3 gradient_diagonal;      ///< the diagonal of grad v^k (convective term)
         real p_old_sum = 0;          ///< sum of p^n over the vertices
+        /// Bit a set: vertex a is a slipping basal node (the convective term of seed 5.28).
+        unsigned basal_mask = 0;
     };
     /// Per equation, what the element passes read of the tet's vertices, side by side.
     struct alignas(64) NodeState {
@@ -118,17 +146,46 @@ private:
         Vec3 gradient_jump;     ///< grad p^n - the mean projection over the vertices
     };
 
-    void carry_pressure_to_new_nodes(const model::ParticleCloud& cloud);
+    /// The slip law of a material on a surface, ready for the solver.
+    struct Slip {
+        bool defined = false;
+        real h_slip = 0;
+        real tan_phi = 0;
+        model::Material basal_material; ///< the material with phi replaced by phi_b (mu_b)
+    };
+    /// An active basal node of the step with slip.
+    struct BasalNode {
+        index_t eq = 0;
+        Vec3 n;        ///< unit normal, to the flow
+        real area = 0; ///< tributary area
+        index_t surface = 0;
+        Eigen::Matrix3d block = Eigen::Matrix3d::Zero(); ///< K_slip of the iteration
+    };
+
+    void carry_state_to_new_nodes(const model::ParticleCloud& cloud);
+    /// Classifies the step's basal nodes: slipping ones get a BasalNode, no-slip ones are
+    /// Dirichlet (velocity 0).
+    void classify_basal_nodes(const model::ParticleCloud& cloud, real h);
+    /// K_slip of every slipping basal node from the iterate (v_iter_, p_, tet_).
+    void update_slip_blocks();
+    /// The pattern of the node-major momentum system of the step.
+    void build_momentum_pattern();
+    /// Row eq of the node-major system from the three scalar matrices and the slip block,
+    /// with the Dirichlet conditions eliminated.
+    void fill_momentum_rows(index_t eq);
 
     FractionalStepParams params_;
     const model::MaterialTable& materials_;
     std::vector<model::Wall> walls_;
+    std::vector<model::SlidingSurface> surfaces_;
+    std::vector<std::vector<Slip>> slip_; ///< [surface][material]
     model::Solids solids_;
     std::unique_ptr<LinearSolver> momentum_solver_;
     std::unique_ptr<LinearSolver> pressure_solver_;
     fem::DofMap dofs_;
     fem::P1Pattern pattern_;
-    std::array<fem::CsrMatrix, 3> momentum_matrix_;
+    std::array<fem::CsrMatrix, 3> momentum_matrix_; ///< per component, the scalar pattern
+    fem::CsrMatrix momentum_system_;                ///< node-major, 3 unknowns per node
     fem::CsrMatrix pressure_matrix_;
     std::vector<fem::Mat4> mat_buffer_;
     std::vector<fem::Vec4> vec_buffer_;
@@ -142,9 +199,16 @@ private:
     std::vector<PressureLoad> pressure_load_;
     std::vector<real> dp_sum_;
     Fields v_old_, v_iter_, v_pred_, v_new_, wall_velocity_, projection_, momentum_rhs_;
+    Fields carry_velocity_;
     Field p_, p_old_, dp_, mass_, pressure_rhs_, surface_increment_, carry_sum_;
     std::vector<int> carry_count_;
-    std::vector<char> wall_, free_surface_, known_;
+    std::vector<BasalNode> basal_;
+    std::vector<index_t> basal_slot_; ///< per equation: index into basal_, or invalid_index
+    std::vector<real> system_rhs_, system_solution_, dirichlet_value_;
+    std::vector<char> system_dirichlet_;
+    /// fixed_: the node never moves (wall, basal); dirichlet_: its velocity is given (walls,
+    /// no-slip basal nodes).
+    std::vector<char> fixed_, dirichlet_, free_surface_, known_;
 };
 
 } // namespace frana::solve

@@ -222,6 +222,10 @@ void HypreCgAmg::create_solvers() {
     HYPRE_BoomerAMGSetMaxIter(amg_, 1);
     HYPRE_BoomerAMGSetTol(amg_, 0.0);
     HYPRE_BoomerAMGSetPrintLevel(amg_, 0);
+    // A node-major vector system (the coupled momentum predictor): coarsen and interpolate
+    // each component on its own (hypre's unknown-based systems AMG; interleaved is its
+    // default ordering of the functions).
+    if (A_->block_size > 1) HYPRE_BoomerAMGSetNumFunctions(amg_, A_->block_size);
 
     check(HYPRE_ParCSRPCGCreate(MPI_COMM_SELF, &pcg_), "HYPRE_ParCSRPCGCreate");
     HYPRE_ParCSRPCGSetTwoNorm(pcg_, 1); // stop on |b - A x| <= tol |b|, like the other backends

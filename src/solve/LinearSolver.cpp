@@ -4,6 +4,8 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <fmt/format.h>
 
+#include <type_traits>
+
 #include "core/Stopwatch.hpp"
 #include "core/error.hpp"
 #include "solve/HypreSolver.hpp"
@@ -16,6 +18,90 @@ using RowMajor = Eigen::SparseMatrix<real, Eigen::RowMajor, index_t>;
 using ColMajor = Eigen::SparseMatrix<real, Eigen::ColMajor, index_t>;
 using Vector = Eigen::Matrix<real, Eigen::Dynamic, 1>;
 
+/// Block Jacobi for Eigen's CG: the inverse of each diagonal block of the matrix's block size
+/// (CsrMatrix::block_size; 1 is the diagonal preconditioner). At a basal node the momentum
+/// predictor couples the three components through the no-flux penalty, whose 3x3 block
+/// (1/eps) A n n^T is orders of magnitude above the rest of the row: scaled by the diagonal
+/// alone, the tangential directions of that block would get eigenvalues near zero and CG would
+/// crawl.
+class BlockJacobi {
+public:
+    using StorageIndex = index_t;
+    enum { ColsAtCompileTime = Eigen::Dynamic, MaxColsAtCompileTime = Eigen::Dynamic };
+
+    BlockJacobi() = default;
+    template <typename MatType>
+    explicit BlockJacobi(const MatType& A) {
+        compute(A);
+    }
+    void set_block_size(index_t b) { block_ = b; }
+    [[nodiscard]] Eigen::Index rows() const { return static_cast<Eigen::Index>(inverse_.size()); }
+    [[nodiscard]] Eigen::Index cols() const { return rows(); }
+
+    template <typename MatType>
+    BlockJacobi& analyzePattern(const MatType&) {
+        return *this;
+    }
+    template <typename MatType>
+    BlockJacobi& factorize(const MatType& A) {
+        const Eigen::Index n = A.rows();
+        const index_t b = (block_ == 3 && n % 3 == 0) ? 3 : 1;
+        inverse_.assign(static_cast<std::size_t>(n) * b, 0.0);
+        const Eigen::Index blocks = n / b;
+        for (Eigen::Index k = 0; k < blocks; ++k) {
+            Eigen::Matrix3d d = Eigen::Matrix3d::Zero();
+            for (index_t i = 0; i < b; ++i)
+                for (typename MatType::InnerIterator it(A, k * b + i); it; ++it) {
+                    const Eigen::Index j = it.col() - k * b;
+                    if (j >= 0 && j < b) d(i, static_cast<index_t>(j)) = it.value();
+                }
+            real* out = inverse_.data() + static_cast<std::size_t>(k) * b * b;
+            if (b == 1) {
+                out[0] = d(0, 0) != 0 ? 1.0 / d(0, 0) : 1.0;
+                continue;
+            }
+            Eigen::Matrix3d inv;
+            bool invertible = false;
+            real det = 0;
+            d.computeInverseAndDetWithCheck(inv, det, invertible);
+            if (!invertible) inv = Eigen::Matrix3d::Identity();
+            Eigen::Map<Eigen::Matrix<real, 3, 3, Eigen::RowMajor>> block(out);
+            block = inv;
+        }
+        size_ = n;
+        blocks_ = b;
+        return *this;
+    }
+    template <typename MatType>
+    BlockJacobi& compute(const MatType& A) {
+        return factorize(A);
+    }
+    template <typename Rhs, typename Dest>
+    void _solve_impl(const Rhs& b, Dest& x) const {
+        x.resize(size_);
+        if (blocks_ == 1) {
+            for (Eigen::Index i = 0; i < size_; ++i) x[i] = inverse_[i] * b[i];
+            return;
+        }
+        for (Eigen::Index k = 0; k < size_ / 3; ++k) {
+            const Eigen::Map<const Eigen::Matrix<real, 3, 3, Eigen::RowMajor>> inv(inverse_.data() +
+                                                                                   9 * k);
+            x.template segment<3>(3 * k) = inv * b.template segment<3>(3 * k);
+        }
+    }
+    template <typename Rhs>
+    Eigen::Solve<BlockJacobi, Rhs> solve(const Eigen::MatrixBase<Rhs>& b) const {
+        return Eigen::Solve<BlockJacobi, Rhs>(*this, b.derived());
+    }
+    [[nodiscard]] Eigen::ComputationInfo info() const { return Eigen::Success; }
+
+private:
+    index_t block_ = 1;
+    index_t blocks_ = 1;
+    Eigen::Index size_ = 0;
+    std::vector<real> inverse_;
+};
+
 /// Eigen's CG on the full (Lower|Upper) row-major matrix, whose product Eigen runs in parallel.
 template <typename Preconditioner>
 class EigenCg final : public LinearSolver {
@@ -24,6 +110,8 @@ public:
     void setup(const fem::CsrMatrix& A) override {
         Stopwatch clock;
         A_ = A.eigen();
+        if constexpr (std::is_same_v<Preconditioner, BlockJacobi>)
+            cg_.preconditioner().set_block_size(A.block_size);
         cg_.compute(A_);
         setup_seconds_ = clock.seconds();
     }
@@ -100,8 +188,7 @@ std::vector<std::string> linear_solver_names() {
 }
 
 std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name) {
-    if (name == "cg_jacobi")
-        return std::make_unique<EigenCg<Eigen::DiagonalPreconditioner<real>>>("cg_jacobi");
+    if (name == "cg_jacobi") return std::make_unique<EigenCg<BlockJacobi>>("cg_jacobi");
     if (name == "cg_ic")
         return std::make_unique<
             EigenCg<Eigen::IncompleteCholesky<real, Eigen::Lower, Eigen::AMDOrdering<index_t>>>>(

@@ -1,0 +1,203 @@
+// Basal slip (DESIGN.md 4, seed 5.8 and 5.18-5.40): the Navier slip law with a pressure
+// threshold on Eulerian basal nodes, through the whole driver (case file, seeding, remeshing,
+// the fractional step).
+//
+// Couette flow (seed eq. 5.40): a layer of Newtonian fluid between a sliding surface at z = 0
+// and a lid at z = H moving at U. With the slip law t = -(mu / h_slip) u_slip the steady profile
+// is u(z) = U (z + h_slip) / (H + h_slip). P1 elements hold a linear profile exactly and the
+// nodal integration of a uniform traction is exact, so what is left is the end effect of the
+// finite layer (its ends are free surfaces, where the Couette shear stress cannot vanish),
+// which decays over about H from each end: the profile is read at the middle, 3 H from them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "case_runner.hpp"
+
+namespace frana::test {
+namespace {
+
+struct CouetteSetup {
+    std::string name;
+    real h_slip = 0;
+    real friction_angle = 0;
+    real lid_speed = 0.01;
+    real gravity = 0;
+    real length = 0.6, width = 0.1, height = 0.1;
+    real spacing = 0.0125;
+    // Kinematic 1 m2/s: steady within 4 H^2 / (pi^2 nu) = 4 ms. The viscous term then outweighs
+    // the mass 13 times (nu dt / h^2), so both systems take CG + BoomerAMG: Jacobi needs 300
+    // iterations per solve there.
+    real viscosity = 1000;
+    real N_slip = 1000;
+    real end = 0.04; // ten relaxation times: the start-up transient is below 1e-4 U
+    real dt = 2e-3;
+};
+
+std::string couette_case(const CouetteSetup& s) {
+    const real L = s.length, W = s.width, H = s.height;
+    return fmt::format(R"(
+gravity = [0.0, 0.0, {5}]
+[case]
+name = "{0}"
+[time]
+end = {1}
+dt = {2}
+[output]
+every = 1.0
+vtk = false
+[numerics]
+spacing = {3}
+picard_tol = 1e-4
+picard_max = 10
+N_slip = {4}
+solver = "cg_amg"
+[[material]]
+name = "oil"
+model = "newtonian"
+density = 1000
+viscosity = {6}
+[[block]]
+material = "oil"
+box = [[0, 0, 0], [{7}, {8}, {9}]]
+lattice = "cubic"
+[[basal]]
+plane = {{point = [0, 0, 0], normal = [0, 0, 1]}}
+extent = [[0, 0], [{7}, {8}]]
+slip = [{{material = "oil", h_slip = {10}, friction_angle = {11}}}]
+[[wall]]
+plane = {{point = [0, 0, {9}], normal = [0, 0, -1]}}
+extent = [[0, -{8}], [{7}, 0]]
+velocity = [{12}, 0, 0]
+)",
+                       s.name, s.end, s.dt, s.spacing, s.N_slip, -s.gravity, s.viscosity, L, W, H,
+                       s.h_slip, s.friction_angle, s.lid_speed);
+}
+
+struct CouetteResult {
+    std::vector<Vec3> position, velocity; ///< nodes of the middle
+    real slip_speed = 0;                  ///< mean u_x of the basal nodes of the middle
+    real basal_pressure = 0;              ///< mean pressure of those nodes
+    int basal = 0;
+
+    /// max over the middle of |v - (exact(z), 0, 0)|_inf / U.
+    template <typename Exact>
+    [[nodiscard]] real max_error(Exact&& exact, real U) const {
+        real e = 0;
+        for (std::size_t i = 0; i < position.size(); ++i) {
+            const Vec3& v = velocity[i];
+            e = std::max(
+                {e, std::abs(v.x() - exact(position[i].z())), std::abs(v.y()), std::abs(v.z())});
+        }
+        return e / U;
+    }
+};
+
+/// Runs the layer and keeps the middle: |x - L/2| <= H/2 and |y - W/2| <= H/2, the lid's nodes
+/// left out (they carry U by construction).
+CouetteResult run_couette(const CouetteSetup& s) {
+    auto run = run_case(write_case(s.name, couette_case(s)), s.name);
+    const auto& c = run.cloud();
+    CouetteResult r;
+    for (index_t i = 0; i < c.size(); ++i) {
+        if (c.has(i, model::NodeFlag::wall)) continue;
+        if (c.is_fixed(i) && !c.has(i, model::NodeFlag::active)) continue;
+        const Vec3& x = c.position()[i];
+        if (std::abs(x.x() - 0.5 * s.length) > 0.5 * s.height ||
+            std::abs(x.y() - 0.5 * s.width) > 0.5 * s.height)
+            continue;
+        r.position.push_back(x);
+        r.velocity.push_back(c.velocity()[i]);
+        if (c.has(i, model::NodeFlag::basal)) {
+            r.slip_speed += c.velocity()[i].x();
+            r.basal_pressure += c.pressure()[i];
+            ++r.basal;
+        }
+    }
+    if (r.basal > 0) {
+        r.slip_speed /= r.basal;
+        r.basal_pressure /= r.basal;
+    }
+    return r;
+}
+
+/// 2 % of U: the acceptance bound of the slip law. The profile itself is exact in P1; the end
+/// effect of the free ends is of order exp(-pi 3H / H) ~ 1e-4 U at the middle.
+constexpr real couette_tolerance = 0.02;
+
+class CouetteSlip : public ::testing::TestWithParam<real> {};
+
+TEST_P(CouetteSlip, ProfileIsLinearWithTheSlipLength) {
+    CouetteSetup s;
+    const real hs_over_h = GetParam();
+    s.h_slip = hs_over_h * s.height;
+    s.name = fmt::format("couette_hs{}", static_cast<int>(std::lround(100 * hs_over_h)));
+    const real U = s.lid_speed, H = s.height, hs = s.h_slip;
+    const auto exact = [&](real z) { return U * (z + hs) / (H + hs); };
+    const CouetteResult r = run_couette(s);
+    const real error = r.max_error(exact, U);
+    std::printf("Couette h_slip = %.2f H: %zu nodes in the middle (%d basal), max |u - u_exact| = "
+                "%.2e U, slip speed %.4f U (exact %.4f U)\n",
+                hs_over_h, r.position.size(), r.basal, error, r.slip_speed / U, hs / (H + hs));
+    ASSERT_GT(r.basal, 10);
+    EXPECT_LT(error, couette_tolerance);
+}
+
+// h_slip in {0, h/2, 2h, 10h} of the issue, with h the layer's thickness H.
+INSTANTIATE_TEST_SUITE_P(SlipLengths, CouetteSlip, ::testing::Values(0.0, 0.5, 2.0, 10.0));
+
+/// With a friction angle the plate slips only where the traction exceeds p+ tan(phi_b): the
+/// same layer under gravity, driven once at half and once at twice the threshold traction.
+/// The basal pressure comes from the weight: about rho g H / 2 at the middle, since the free
+/// ends and sides hold p = 0 over the whole height; the layer is wide (W = 3 H) so that the
+/// middle is H from the sides, where the weight squeezes the fluid out. Below it the regularised
+/// law lets the plate creep at tau / (p tan(phi_b) N_slip), i.e. mu / (p tan(phi_b) N_slip H) of U
+/// (3.5e-3 here); above it the slip speed is (mu U / H - p tan(phi_b)) / (mu / H + mu / h_slip).
+TEST(CouetteFriction, PlateSlipsOnlyAboveTheFrictionThreshold) {
+    const real phi = 30, tan_phi = std::tan(phi * std::numbers::pi / 180);
+    CouetteSetup s;
+    s.friction_angle = phi;
+    s.gravity = 9.81;
+    s.length = 0.5;
+    s.width = 0.3;
+    s.spacing = s.height / 6; // the profile is linear: P1 holds it on any mesh
+    s.h_slip = 2 * s.spacing;
+    s.N_slip = 1e4;
+    const real H = s.height, mu = s.viscosity, hs = s.h_slip;
+    const real p_expected = 0.5 * 1000 * 9.81 * H;
+    const real threshold = p_expected * tan_phi;
+
+    s.name = "couette_friction_stuck";
+    s.lid_speed = 0.5 * threshold * H / mu;
+    const real U1 = s.lid_speed;
+    const CouetteResult stuck = run_couette(s);
+    const real stuck_error = stuck.max_error([&](real z) { return U1 * z / H; }, U1);
+    std::printf("below the threshold: basal p = %.1f Pa (rho g H / 2 = %.1f), slip %.2e U, "
+                "error against the no-slip profile %.2e U\n",
+                stuck.basal_pressure, p_expected, stuck.slip_speed / U1, stuck_error);
+    EXPECT_LT(std::abs(stuck.slip_speed) / U1, 0.01);
+
+    s.name = "couette_friction_slips";
+    s.lid_speed = 2 * threshold * H / mu;
+    const real U2 = s.lid_speed;
+    const CouetteResult slips = run_couette(s);
+    // The closed form with the pressure the run has at the plate.
+    const real p = slips.basal_pressure;
+    const real us = (mu * U2 / H - p * tan_phi) / (mu / H + mu / hs);
+    const real error = slips.max_error([&](real z) { return us + (U2 - us) * z / H; }, U2);
+    std::printf("above the threshold: basal p = %.1f Pa, slip %.4f U (closed form %.4f U), "
+                "profile error %.2e U\n",
+                p, slips.slip_speed / U2, us / U2, error);
+    EXPECT_GT(slips.slip_speed / U2, 0.05);
+    EXPECT_NEAR(slips.slip_speed / U2, us / U2, couette_tolerance);
+    EXPECT_LT(error, couette_tolerance);
+}
+
+} // namespace
+} // namespace frana::test
