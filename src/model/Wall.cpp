@@ -154,12 +154,12 @@ Solids& Solids::operator=(const Solids&) = default;
 Solids& Solids::operator=(Solids&&) noexcept = default;
 Solids::~Solids() = default;
 
-unsigned Solids::push_out(Vec3& p, Vec3& v, real inset) const {
+unsigned Solids::push_out(Vec3& p, Vec3& v, real wall_inset, real surface_inset) const {
     unsigned moved = 0;
     for (const Wall& w : walls_)
-        if (model::push_out(w, p, v, inset)) moved |= pushed_out_of_wall;
+        if (model::push_out(w, p, v, wall_inset)) moved |= pushed_out_of_wall;
     for (const SlidingSurface& s : surfaces_)
-        if (model::push_out(s, p, v, inset)) moved |= pushed_out_of_surface;
+        if (model::push_out(s, p, v, surface_inset)) moved |= pushed_out_of_surface;
     return moved;
 }
 

@@ -93,7 +93,9 @@ public:
     [[nodiscard]] bool contains(const Vec3& p) const;
     /// push_out() against every wall, then every sliding surface; returns the bits
     /// pushed_out_of_wall and pushed_out_of_surface of what p was moved out of (0: not moved).
-    unsigned push_out(Vec3& p, Vec3& v, real inset) const;
+    unsigned push_out(Vec3& p, Vec3& v, real inset) const { return push_out(p, v, inset, inset); }
+    /// The same with one inset in front of the walls and another above the sliding surfaces.
+    unsigned push_out(Vec3& p, Vec3& v, real wall_inset, real surface_inset) const;
     [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
     [[nodiscard]] const std::vector<SlidingSurface>& surfaces() const { return surfaces_; }
     [[nodiscard]] real tolerance() const { return tolerance_; }

@@ -684,10 +684,13 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                     cloud.pressure()[node] = 0;
                 }
                 cloud.position()[node] += dt * cloud.velocity()[node];
-                // Back in front of the wall or above the terrain, a tenth of a spacing off
-                // their nodes.
-                const unsigned moved =
-                    solids_.push_out(cloud.position()[node], cloud.velocity()[node], 0.1 * mesh.h);
+                // Back in front of the wall, a tenth of a spacing off its nodes. Above the
+                // terrain half a spacing: a particle put back 0.1 h above the basal nodes makes
+                // only slivers with them (circumradius 1.7 h for a lattice triangle of side h,
+                // above alpha h), so it would stay isolated and slide on without friction; at
+                // h/2 (0.58 h) the alpha shape takes it back into the flow.
+                const unsigned moved = solids_.push_out(
+                    cloud.position()[node], cloud.velocity()[node], 0.1 * mesh.h, 0.5 * mesh.h);
                 if (moved & model::pushed_out_of_wall) ++count.first;
                 if (moved & model::pushed_out_of_surface) ++count.second;
             }

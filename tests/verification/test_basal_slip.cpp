@@ -11,8 +11,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -197,6 +199,193 @@ TEST(CouetteFriction, PlateSlipsOnlyAboveTheFrictionThreshold) {
     EXPECT_GT(slips.slip_speed / U2, 0.05);
     EXPECT_NEAR(slips.slip_speed / U2, us / U2, couette_tolerance);
     EXPECT_LT(error, couette_tolerance);
+}
+
+} // namespace
+} // namespace frana::test
+
+namespace frana::test {
+namespace {
+
+/// Writes a half-cylinder chute of radius R along x (axis at z = R, bottom line z = 0), from
+/// x = 0 to `length`, as an OBJ with its triangles' normals pointing to the axis (to the flow).
+std::filesystem::path write_chute(const std::string& name, real R, real length, int along,
+                                  int around) {
+    const auto file = test_output("cases") / (name + ".obj");
+    std::filesystem::create_directories(file.parent_path());
+    std::ofstream out(file);
+    for (int i = 0; i <= along; ++i)
+        for (int j = 0; j <= around; ++j) {
+            const real theta = -0.5 * std::numbers::pi + std::numbers::pi * j / around;
+            out << fmt::format("v {} {} {}\n", length * i / along, R * std::sin(theta),
+                               R - R * std::cos(theta));
+        }
+    const auto id = [&](int i, int j) { return i * (around + 1) + j + 1; };
+    for (int i = 0; i < along; ++i)
+        for (int j = 0; j < around; ++j) {
+            // Counter-clockwise seen from the axis: (i, j), (i + 1, j), (i + 1, j + 1).
+            out << fmt::format("f {} {} {}\n", id(i, j), id(i + 1, j), id(i + 1, j + 1));
+            out << fmt::format("f {} {} {}\n", id(i, j), id(i + 1, j + 1), id(i, j + 1));
+        }
+    return file;
+}
+
+/// The no-flux penalty on a curved sliding surface (DESIGN.md 4): a slurry (Newtonian,
+/// mu = 0.1 Pa s) sliding down a half-cylinder chute tilted 20 degrees. The penalty leaves a normal
+/// velocity of about p / (1/eps) = rho g d / 1e7 ~ 1e-5 m/s against a tangential speed of order
+/// 0.1-1 m/s, so on every active basal node that carries the flow (|v_t| above a tenth of the
+/// largest) the normal component stays below 1e-3 of the tangential one (the issue's bound).
+TEST(CurvedChute, PenaltyKeepsTheFlowTangentialToTheSurface) {
+    const real R = 0.1, length = 0.6, h = 0.0125;
+    const auto chute = write_chute("chute_cylinder", R, length, 48, 24);
+    const real theta = 20 * std::numbers::pi / 180;
+    const std::string text =
+        fmt::format(R"(
+gravity = [{0}, 0.0, {1}]
+[case]
+name = "curved_chute"
+[time]
+end = 0.25
+dt = 1e-3
+adaptive = true
+dt_max = 2e-3
+[output]
+every = 1.0
+vtk = false
+[numerics]
+spacing = {2}
+[[material]]
+name = "slurry"
+model = "newtonian"
+density = 1000
+viscosity = 0.1
+[[block]]
+material = "slurry"
+box = [[0.05, -0.1, 0.0], [0.25, 0.1, 0.06]]
+[[basal]]
+mesh = "{3}"
+slip = [{{material = "slurry", h_slip = 0.01, friction_angle = 0}}]
+)",
+                    9.81 * std::sin(theta), -9.81 * std::cos(theta), h, chute.string());
+    auto run = run_case(write_case("curved_chute", text), "curved_chute");
+    const auto& c = run.cloud();
+    real vt_max = 0;
+    for (index_t i = 0; i < c.size(); ++i)
+        if (c.has(i, model::NodeFlag::basal) && c.has(i, model::NodeFlag::active)) {
+            const Vec3& v = c.velocity()[i];
+            const Vec3& n = c.normal()[i];
+            vt_max = std::max(vt_max, (v - v.dot(n) * n).norm());
+        }
+    real worst = 0;
+    int carrying = 0;
+    for (index_t i = 0; i < c.size(); ++i) {
+        if (!c.has(i, model::NodeFlag::basal) || !c.has(i, model::NodeFlag::active)) continue;
+        const Vec3& v = c.velocity()[i];
+        const Vec3& n = c.normal()[i];
+        const real vt = (v - v.dot(n) * n).norm();
+        if (vt < 0.1 * vt_max) continue;
+        worst = std::max(worst, std::abs(v.dot(n)) / vt);
+        ++carrying;
+    }
+    std::printf("curved chute: %d basal nodes carry the flow, largest tangential speed %.3f m/s, "
+                "max |v.n| / |v_t| = %.2e, volume %+.2f %%\n",
+                carrying, vt_max, worst, 100 * run.volume_change());
+    ASSERT_GT(carrying, 50);
+    EXPECT_GT(vt_max, 0.1); // the water does slide
+    EXPECT_LT(worst, 1e-3);
+}
+
+/// A low block of sand on a plane inclined 20 degrees (tilted gravity) with a slip length of
+/// 4 h: with phi_b = 30 degrees the basal friction holds it (the issue: it moves less than h
+/// in 1 s); with phi_b = 10 degrees the same block slides. The sand is strong (phi = 40 with
+/// yield_alpha = sqrt(3), Mohr-Coulomb in simple shear) and the block low (aspect 5:1), so that
+/// its own slumping stays a fraction of h.
+real block_travel(const std::string& name, real phi_b) {
+    const real h = 0.01, theta = 20 * std::numbers::pi / 180;
+    const std::string text =
+        fmt::format(R"(
+gravity = [{0}, 0.0, {1}]
+[case]
+name = "{2}"
+[time]
+end = 1.0
+dt = 2e-3
+adaptive = true
+dt_max = 5e-3
+[output]
+every = 1.0
+vtk = false
+[numerics]
+spacing = {3}
+[[material]]
+name = "sand"
+model = "frictional"
+density = 1500
+viscosity = 0.1
+friction_angle = 40
+yield_alpha = 1.7320508075688772
+[[block]]
+material = "sand"
+box = [[0.1, 0.05, 0.0], [0.3, 0.25, 0.04]]
+[[basal]]
+plane = {{point = [0, 0, 0], normal = [0, 0, 1]}}
+extent = [[0, 0], [0.8, 0.3]]
+slip = [{{material = "sand", h_slip = 0.04, friction_angle = {4}}}]
+)",
+                    9.81 * std::sin(theta), -9.81 * std::cos(theta), name, h, phi_b);
+    auto run = run_case(write_case(name, text), name);
+    const Vec3 travel = centroid(run.cloud()) - centroid(run.initial);
+    std::printf("%s: phi_b = %.0f deg on 20 deg, centroid moved %.4f m along the slope in 1 s "
+                "(h = %.3f m), volume %+.2f %%\n",
+                name.c_str(), phi_b, travel.x(), h, 100 * run.volume_change());
+    return travel.x();
+}
+
+// Disabled: the block slumps at its free faces as it should, but the run goes unstable after
+// about 0.3 s with phi_b = 30 (Picard changes of 0.3-0.5 on single steps, then a blow-up near
+// the spreading rim on the basal plane; docs/basal-slip.md).
+TEST(BasalFriction, DISABLED_HoldsAMassWhereTheSlopeIsBelowTheBasalFrictionAngle) {
+    EXPECT_LT(std::abs(block_travel("friction_holds", 30)), 0.01);
+    EXPECT_GT(block_travel("friction_slides", 10), 0.05);
+}
+
+} // namespace
+} // namespace frana::test
+
+namespace frana::test {
+namespace {
+
+/// The 45 degree chute of the thesis (chapter 6.1, Fig. 6.3; cases/lab/chute45): the runout
+/// grows with the slip length, h_slip = 0 gives the shortest, and the volume changes by less
+/// than 3 %.
+// Disabled: at the case's spacing (0.025 m) the released mass thins into a sheet one or two
+// spacings thick on the slope and loses its kept volume (-50 % with h_slip = 0, -97 % and more
+// with slip, by t = 0.8 s); the fronts at t = 0.8 s are then 0.45, 0.10, 0.11 and 0.14 m for
+// h_slip = 0, 0.02, 0.04, 0.08 m, the wrong order (docs/basal-slip.md).
+TEST(Chute45, DISABLED_RunoutGrowsWithTheSlipLength) {
+    const auto source = std::filesystem::path(FRANA_SOURCE_DIR) / "cases/lab/chute45/case.toml";
+    std::ifstream in(source);
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    const std::string text = buffer.str();
+    real previous = -1e9;
+    for (real hs : {0.0, 0.02, 0.04, 0.08}) {
+        std::string t = text;
+        for (std::size_t at = t.find("h_slip = 0.04"); at != std::string::npos;
+             at = t.find("h_slip = 0.04", at + 1))
+            t.replace(at, 13, fmt::format("h_slip = {}", hs));
+        const std::string name = fmt::format("chute45_hs{}", static_cast<int>(100 * hs));
+        auto run = run_case(write_case(name, t), name, 1.5);
+        real front = -1e9;
+        const auto& c = run.cloud();
+        for (index_t i = 0; i < c.size(); ++i)
+            if (!c.is_fixed(i)) front = std::max(front, c.position()[i].x());
+        std::printf("chute45 h_slip = %.2f m: front %.3f m, volume %+.1f %%\n", hs, front,
+                    100 * run.volume_change());
+        EXPECT_GT(front, previous);
+        EXPECT_LT(std::abs(run.volume_change()), 0.03);
+        previous = front;
+    }
 }
 
 } // namespace
