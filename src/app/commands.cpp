@@ -12,6 +12,9 @@
 
 #include "app/case_hash.hpp"
 #include "app/gis_commands.hpp"
+#include "app/resolution.hpp"
+#include "core/Stopwatch.hpp"
+#include "core/error.hpp"
 #include "core/exit_codes.hpp"
 #include "core/parallel.hpp"
 #include "frana/version.hpp"
@@ -20,16 +23,52 @@
 #include "io/state_h5.hpp"
 #include "io/vtk_output.hpp"
 #include "mesh/boundary.hpp"
+#include "model/seeding.hpp"
 #include "sim/Simulation.hpp"
 #include "sim/initial_state.hpp"
 
 namespace frana::app {
 
 using sim::block_volume_by_material;
-using sim::build_initial_state;
 using sim::InitialState;
 
 namespace {
+
+/// The case's state before its first step, as sim::build_initial_state makes it, but from the
+/// case as loaded here: with the resolution that --resolution chose.
+InitialState initial_state(model::CaseSpec spec, int threads) {
+    Stopwatch clock;
+    model::ParticleCloud cloud = model::seed_particles(spec);
+    const double seeding = clock.seconds();
+    model::Solids solids = model::case_solids(spec);
+    mesh::Mesher mesher(mesh::mesher_params(spec.numerics, threads));
+    mesher.remesh(cloud, solids);
+    return {std::move(spec), std::move(cloud), std::move(solids), std::move(mesher), seeding};
+}
+
+/// A checkpoint written at another resolution of the case is refused by its case hash, and the
+/// message would speak of a changed case file; name the resolution instead. Anything else
+/// wrong with the checkpoint is left to the run, which reports it.
+void check_checkpoint_resolution(const std::filesystem::path& file, const model::CaseSpec& spec,
+                                 const std::string& hash) {
+    if (spec.resolutions.size() < 2 || !std::filesystem::exists(file)) return;
+    std::string written;
+    try {
+        written = io::read_state(file).header.case_hash;
+    } catch (const std::exception&) {
+        return;
+    }
+    if (written == hash) return;
+    for (const auto& r : spec.resolutions)
+        if (case_hash(spec.file, r.name) == written)
+            throw_input_error(file.string(), "--resolution",
+                              fmt::format("written at resolution \"{}\", but this run asks for "
+                                          "\"{}\"",
+                                          r.name, spec.resolution),
+                              fmt::format("--resolution {} to continue it, or no --restart to "
+                                          "start again",
+                                          r.name));
+}
 
 struct NodeCounts {
     index_t wall = 0, wall_active = 0, basal = 0, basal_active = 0, free_surface = 0, isolated = 0;
@@ -119,9 +158,10 @@ std::array<index_t, 6> count_status(const mesh::TetMesh& m) {
 } // namespace
 
 int info(const std::filesystem::path& case_file, const CommonOptions& options) {
-    if (const auto spec = io::load_case(case_file); spec.gis) return gis_info(spec, options);
+    model::CaseSpec loaded = io::load_case(case_file, options.resolution);
+    if (loaded.gis) return gis_info(loaded, options);
     const ThreadLimit limit(options.threads);
-    const InitialState s = build_initial_state(case_file, limit.threads());
+    const InitialState s = initial_state(std::move(loaded), limit.threads());
     const auto& spec = s.spec;
     const auto& m = s.mesher.mesh();
     const index_t nmat = spec.materials.size();
@@ -133,6 +173,7 @@ int info(const std::filesystem::path& case_file, const CommonOptions& options) {
 
     fmt::print("case {} ({})\n", spec.info.name, case_file.string());
     if (!spec.info.description.empty()) fmt::print("  {}\n", spec.info.description);
+    if (!spec.resolution.empty()) fmt::print("  {}\n", describe_resolution(spec));
     fmt::print("  spacing h = {} m, alpha = {}; mean shortest edge of the mesh {:.4g} m\n",
                spec.numerics.spacing, spec.numerics.alpha, m.h);
     fmt::print("materials\n");
@@ -208,10 +249,10 @@ int info(const std::filesystem::path& case_file, const CommonOptions& options) {
 
 int prepare(const std::filesystem::path& case_file, const std::filesystem::path& out,
             const CommonOptions& options) {
-    if (const auto spec = io::load_case(case_file); spec.gis)
-        return gis_prepare(spec, out, options);
+    model::CaseSpec loaded = io::load_case(case_file, options.resolution);
+    if (loaded.gis) return gis_prepare(loaded, out, options);
     const ThreadLimit limit(options.threads);
-    const InitialState s = build_initial_state(case_file, limit.threads());
+    const InitialState s = initial_state(std::move(loaded), limit.threads());
     const auto& spec = s.spec;
     const auto& m = s.mesher.mesh();
     const index_t nmat = spec.materials.size();
@@ -221,7 +262,7 @@ int prepare(const std::filesystem::path& case_file, const std::filesystem::path&
     io::write_vtu(out / "initial.vtu", s.cloud, m, 0.0);
     io::StateHeader header;
     header.case_name = spec.info.name;
-    header.case_hash = case_hash(case_file);
+    header.case_hash = case_hash(case_file, spec.resolution);
     header.dt = spec.time.dt;
     for (const auto& mat : spec.materials) header.material_names.push_back(mat.name);
     io::write_state(out / "case.h5", header, s.cloud);
@@ -229,6 +270,7 @@ int prepare(const std::filesystem::path& case_file, const std::filesystem::path&
     nlohmann::ordered_json j;
     j["case"] = spec.info.name;
     j["version"] = version_string;
+    j["resolution"] = spec.resolution.empty() ? nullptr : nlohmann::ordered_json(spec.resolution);
     j["crs"] = nullptr; // a case built from primitives has local coordinates only
     j["origin"] = {0.0, 0.0, 0.0};
     j["spacing"] = spec.numerics.spacing;
@@ -253,6 +295,7 @@ int prepare(const std::filesystem::path& case_file, const std::filesystem::path&
     j["volume_mesh"] = volumes;
     io::write_text_atomically(out / "prepare.json", j.dump(2) + "\n");
 
+    if (!spec.resolution.empty()) fmt::print("{}: {}\n", spec.info.name, describe_resolution(spec));
     fmt::print("prepared {}: {} nodes, {} kept tets -> {}\n", spec.info.name, s.cloud.size(),
                m.kept_count(), (out / "initial.vtu").string());
     return 0;
@@ -260,16 +303,26 @@ int prepare(const std::filesystem::path& case_file, const std::filesystem::path&
 
 int run(const std::filesystem::path& case_file, const std::filesystem::path& out,
         const CommonOptions& options, const RunCommandOptions& run_options) {
-    if (const auto spec = io::load_case(case_file); spec.gis) return gis_run(spec, out, options);
+    model::CaseSpec loaded = io::load_case(case_file, options.resolution);
+    if (loaded.gis) return gis_run(loaded, out, options);
+    // Said before the run, not only in summary.json: a log shows at once which one is running.
+    if (!loaded.resolution.empty()) {
+        fmt::print("{}: {}\n", loaded.info.name, describe_resolution(loaded));
+        std::fflush(stdout);
+    }
+    const std::string hash = case_hash(case_file, loaded.resolution);
+    if (run_options.restart) check_checkpoint_resolution(out / "checkpoint.h5", loaded, hash);
+    const std::string resume_flags =
+        loaded.resolution.empty() ? std::string() : " --resolution " + loaded.resolution;
     const ThreadLimit limit(options.threads);
-    InitialState s = build_initial_state(case_file, limit.threads());
+    InitialState s = initial_state(std::move(loaded), limit.threads());
     sim::RunOptions ro;
     ro.out = out;
     ro.threads = limit.threads();
     ro.end_time = run_options.end_time;
     ro.progress = !run_options.quiet;
     ro.progress_terminal = isatty(fileno(stderr)) != 0;
-    ro.case_hash = case_hash(case_file);
+    ro.case_hash = hash;
     ro.restart = run_options.restart;
     sim::Simulation simulation(std::move(s.spec), std::move(s.cloud), std::move(s.solids),
                                std::move(s.mesher), ro);
@@ -289,8 +342,9 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
     if (r.status == "stopped") {
         std::fprintf(stderr,
                      "frana: stopped at t = %.6g s (step %lld), checkpoint written; resume with: "
-                     "frana run %s -o %s --restart\n",
-                     r.end_time, static_cast<long long>(r.steps), case_file.c_str(), out.c_str());
+                     "frana run %s -o %s%s --restart\n",
+                     r.end_time, static_cast<long long>(r.steps), case_file.c_str(), out.c_str(),
+                     resume_flags.c_str());
         return exit_code::stopped;
     }
     return exit_code::ok;

@@ -3,11 +3,13 @@
 // are thrown as InputError and reported by main as one line.
 #include <filesystem>
 #include <optional>
+#include <string>
 
 namespace frana::app {
 
 struct CommonOptions {
-    int threads = 0; ///< 0 = all cores
+    int threads = 0;        ///< 0 = all cores
+    std::string resolution; ///< --resolution: an entry of [resolution]; empty = the case's default
 };
 
 /// `frana info CASE.toml`: materials, nodes by kind, tets, kept volume per material, timings.
@@ -24,10 +26,10 @@ struct RunCommandOptions {
     bool restart = false;           ///< continue from OUT/checkpoint.h5
 };
 
-/// `frana run CASE.toml -o OUT [--end-time T] [--restart]`: prepares the case and runs it (or
-/// continues it from OUT/checkpoint.h5), writing results.pvd, vtk/, probes.csv, steps.csv,
-/// checkpoint.h5 and summary.json (DESIGN.md section 7) to OUT. Returns exit_code::stopped
-/// after a SIGINT/SIGTERM stop, with a line on stderr saying how to resume.
+/// `frana run CASE.toml -o OUT [--resolution NAME] [--end-time T] [--restart]`: prepares the case
+/// and runs it (or continues it from OUT/checkpoint.h5), writing results.pvd, vtk/, probes.csv,
+/// steps.csv, checkpoint.h5 and summary.json (DESIGN.md section 7) to OUT. Returns
+/// exit_code::stopped after a SIGINT/SIGTERM stop, with a line on stderr saying how to resume.
 int run(const std::filesystem::path& case_file, const std::filesystem::path& out,
         const CommonOptions& options, const RunCommandOptions& run_options);
 

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/case_hash.hpp"
+#include "app/resolution.hpp"
 #include "core/Stopwatch.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -49,6 +50,7 @@ nlohmann::ordered_json prepare_json(const model::CaseSpec& spec, const Prepared&
     nlohmann::ordered_json j;
     j["case"] = spec.info.name;
     j["version"] = version_string;
+    j["resolution"] = spec.resolution.empty() ? nullptr : nlohmann::ordered_json(spec.resolution);
     j["crs"] = g.crs_wkt;
     j["crs_name"] = g.crs_name;
     j["origin"] = g.origin;
@@ -89,6 +91,7 @@ void print_summary(const model::CaseSpec& spec, const gis::PreparedCase& g) {
     fmt::print("case {} ({})\n", spec.info.name, spec.file.string());
     fmt::print("  CRS {}; origin ({:.3f}, {:.3f}, {:.3f}); grid {} x {} nodes at h = {} m\n",
                g.crs_name, g.origin[0], g.origin[1], g.origin[2], g.grid.nx, g.grid.ny, g.grid.h);
+    if (!spec.resolution.empty()) fmt::print("  {}\n", describe_resolution(spec));
     fmt::print("  area {:.6g} m2, elevation {:.2f} .. {:.2f} m\n", g.area, g.z_min, g.z_max);
     const auto by_material = particles_by_material(g.cloud, spec.materials.size());
     fmt::print("nodes: {} in all\n", g.cloud.size());
@@ -128,7 +131,7 @@ int gis_prepare(const model::CaseSpec& spec, const std::filesystem::path& out,
     io::write_vtu(out / "initial.vtu", g.cloud, p.mesher.mesh(), 0.0, {g.origin, g.crs_wkt});
     io::StateHeader header;
     header.case_name = spec.info.name;
-    header.case_hash = case_hash(spec.file);
+    header.case_hash = case_hash(spec.file, spec.resolution);
     header.crs_wkt = g.crs_wkt;
     header.origin = g.origin;
     header.dt = spec.time.dt;

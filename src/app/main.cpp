@@ -43,12 +43,16 @@ int main(int argc, char** argv) {
     info->add_option("case", case_file, "the case file (TOML)")->required();
     info->add_option("--threads", common.threads, "worker threads (0 = all cores)")
         ->check(CLI::NonNegativeNumber);
+    const char* const resolution_help =
+        "an entry of the case's [resolution] (default: its `default`, else the first listed)";
+    info->add_option("--resolution", common.resolution, resolution_help)->option_text("NAME");
 
     auto* prepare = cli.add_subcommand("prepare", "build the initial particles and mesh of a case");
     prepare->add_option("case", case_file, "the case file (TOML)")->required();
     prepare->add_option("-o,--out", out_dir, "output folder")->required();
     prepare->add_option("--threads", common.threads, "worker threads (0 = all cores)")
         ->check(CLI::NonNegativeNumber);
+    prepare->add_option("--resolution", common.resolution, resolution_help)->option_text("NAME");
 
     frana::app::RunCommandOptions run_options;
     auto* run = cli.add_subcommand("run", "run a case to its end time");
@@ -56,11 +60,13 @@ int main(int argc, char** argv) {
     run->add_option("-o,--out", out_dir, "output folder")->required();
     run->add_option("--threads", common.threads, "worker threads (0 = all cores)")
         ->check(CLI::NonNegativeNumber);
+    run->add_option("--resolution", common.resolution, resolution_help)->option_text("NAME");
     run->add_option("--end-time", run_options.end_time, "stop at this time instead of time.end (s)")
         ->check(CLI::PositiveNumber);
     run->add_flag("--quiet", run_options.quiet, "no progress lines");
     run->add_flag("--restart", run_options.restart,
-                  "continue from OUT/checkpoint.h5 (written for the same case file)");
+                  "continue from OUT/checkpoint.h5 (written for the same case file and "
+                  "resolution)");
 
     try {
         cli.parse(argc, argv);

@@ -279,6 +279,19 @@ public:
         return out;
     }
 
+    /// The keys of the table and their values in the order of the file: a toml::table keeps
+    /// its keys sorted, so the order comes from where each value starts.
+    [[nodiscard]] std::vector<std::pair<std::string, const toml::node*>> in_file_order() const {
+        std::vector<std::pair<std::string, const toml::node*>> out;
+        for (auto&& [k, v] : *table_) out.emplace_back(std::string(k.str()), &v);
+        std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+            const toml::source_position pa = a.second->source().begin;
+            const toml::source_position pb = b.second->source().begin;
+            return pa.line != pb.line ? pa.line < pb.line : pa.column < pb.column;
+        });
+        return out;
+    }
+
     /// The one key among `options` that the table holds; none or several is an error.
     [[nodiscard]] std::string_view one_of(Keys options, std::string_view what) const {
         std::vector<std::string_view> found;
@@ -307,7 +320,9 @@ model::CaseInfo read_info(const Table& t) {
     return info;
 }
 
-model::TimeSpec read_time(const Table& t) {
+/// `check_dt_max`: false when [resolution] entries may set dt or dt_max; the pair is then
+/// checked per resolution (check_resolutions).
+model::TimeSpec read_time(const Table& t, bool check_dt_max) {
     t.allow_only({"end", "dt", "adaptive", "courant", "dt_max"});
     model::TimeSpec time;
     t.read("end", positive, time.end);
@@ -315,7 +330,7 @@ model::TimeSpec read_time(const Table& t) {
     t.read("adaptive", time.adaptive);
     t.read("courant", {.lo = 0, .hi = 1, .lo_open = true}, time.courant);
     t.read("dt_max", positive, time.dt_max);
-    if (time.dt_max < time.dt)
+    if (check_dt_max && time.dt_max < time.dt)
         t.fail("dt_max",
                fmt::format("{}{} is smaller than time.dt = {}", time.dt_max,
                            t.has("dt_max") ? "" : " (the default)", time.dt),
@@ -337,11 +352,9 @@ model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
                   "scheme", "solver", "remesh_beta", "sliver_fraction", "r_min", "r_max",
                   "tessellation_margin", "stabilisation"});
     model::NumericsSpec num;
-    if (gis_spacing > 0 && !t.has("spacing"))
-        num.spacing = gis_spacing;
-    else
-        num.spacing = t.required_number("spacing", positive);
-    if (gis_spacing > 0 && num.spacing != gis_spacing)
+    // Left at 0 when absent: [gis] or [resolution] may give it (settled in read_case).
+    t.read("spacing", positive, num.spacing);
+    if (gis_spacing > 0 && num.spacing > 0 && num.spacing != gis_spacing)
         t.fail("spacing", fmt::format("{} differs from gis.spacing = {}", num.spacing, gis_spacing),
                "the same spacing as gis.spacing, or no numerics.spacing");
     t.read("alpha", {.lo = 1, .lo_open = true}, num.alpha);
@@ -755,14 +768,16 @@ model::GisObservations read_gis_observations(const Table& t, const std::filesyst
     return o;
 }
 
+/// `spacing` is the case's node spacing: gis.spacing, or the chosen resolution's when gis.spacing
+/// is left out (gis_spacing).
 model::GisSpec read_gis(const Table& t, const model::MaterialTable& materials,
-                        const std::filesystem::path& folder) {
+                        const std::filesystem::path& folder, real spacing) {
     t.allow_only({"dem", "crs", "aoi", "spacing", "release", "reservoir", "wall", "observations"});
     model::GisSpec g;
     g.dem = read_path(t, "dem", folder);
     t.read("crs", g.crs);
     if (g.crs.empty()) t.fail("crs", "is empty", "\"auto\" or a CRS such as \"EPSG:32633\"");
-    g.spacing = t.required_number("spacing", positive);
+    g.spacing = spacing;
     if (const toml::node* aoi = t.get("aoi")) {
         if (aoi->is_string()) {
             g.aoi_polygon = read_path(t, "aoi", folder);
@@ -942,11 +957,140 @@ model::SlidingSurface read_basal(const Table& t, const model::CaseSpec& spec, st
     return b;
 }
 
+// --- [resolution] ------------------------------------------------------------------------------
+
+/// [resolution]: named sets of {spacing, dt, dt_max, end} in the order of the file, and the
+/// name of its `default` (empty: the first one listed).
+struct Resolutions {
+    std::vector<model::Resolution> list;
+    std::string default_name;
+
+    [[nodiscard]] std::string names() const {
+        std::string out;
+        for (const auto& r : list) out += fmt::format("{}{}", out.empty() ? "" : ", ", r.name);
+        return out;
+    }
+    [[nodiscard]] std::optional<std::size_t> find(std::string_view name) const {
+        for (std::size_t i = 0; i < list.size(); ++i)
+            if (list[i].name == name) return i;
+        return std::nullopt;
+    }
+    [[nodiscard]] bool all_give_spacing() const {
+        return !list.empty() && std::all_of(list.begin(), list.end(),
+                                            [](const auto& r) { return r.spacing.has_value(); });
+    }
+};
+
+model::Resolution read_resolution(const Table& t, std::string name) {
+    t.allow_only({"spacing", "dt", "dt_max", "end"});
+    model::Resolution r;
+    r.name = std::move(name);
+    for (auto [k, out] : {std::pair{"spacing", &r.spacing}, std::pair{"dt", &r.dt},
+                          std::pair{"dt_max", &r.dt_max}, std::pair{"end", &r.end}})
+        if (t.has(k)) *out = t.required_number(k, positive);
+    return r;
+}
+
+Resolutions read_resolutions(const Table& top) {
+    Resolutions res;
+    const auto t = top.optional_sub("resolution");
+    if (!t) return res;
+    const toml::node* default_node = nullptr;
+    for (const auto& [k, n] : t->in_file_order()) {
+        if (k == "default") {
+            default_node = n;
+            continue;
+        }
+        if (k.empty())
+            t->fail_here("has a resolution named \"\"", "a name such as quick = {spacing = ...}");
+        const std::string path = t->key(k);
+        const Table entry(t->reader(), t->reader().table(*n, path), path);
+        res.list.push_back(read_resolution(entry, k));
+    }
+    if (res.list.empty())
+        t->fail_here("lists no resolution",
+                     "at least one NAME = {spacing, dt, dt_max, end}, e.g. quick = {spacing = "
+                     "0.02}");
+    if (default_node != nullptr) {
+        const std::string valid = "the name of a listed resolution: one of " + res.names();
+        res.default_name = t->reader().string(*default_node, t->key("default"));
+        if (!res.find(res.default_name))
+            t->fail("default", fmt::format("unknown resolution \"{}\"", res.default_name), valid);
+    }
+    return res;
+}
+
+/// The resolution that `wanted` (the --resolution flag) names; without the flag the default,
+/// else the first listed; none for a case without [resolution].
+std::optional<std::size_t> choose_resolution(const Reader& reader, const Resolutions& res,
+                                             std::string_view wanted) {
+    if (wanted.empty()) {
+        if (res.list.empty()) return std::nullopt;
+        return res.default_name.empty() ? 0 : *res.find(res.default_name);
+    }
+    if (res.list.empty())
+        reader.fail(
+            "--resolution",
+            fmt::format("\"{}\" asked for, but the case has no [resolution] section", wanted),
+            "no --resolution for this case, or a [resolution] section that lists it");
+    const auto i = res.find(wanted);
+    if (!i)
+        reader.fail("--resolution", fmt::format("unknown resolution \"{}\"", wanted),
+                    "one of " + res.names());
+    return i;
+}
+
+/// Every listed resolution, merged with [numerics] and [time], must give a spacing and
+/// dt <= dt_max, so that the case is valid or not whichever one --resolution picks.
+/// `spacing` is the spacing of [numerics] or [gis] (0 if neither gives one).
+void check_resolutions(const Reader& reader, const Resolutions& res, const model::TimeSpec& time,
+                       bool time_dt_max_given, real spacing, real h_gis) {
+    for (const model::Resolution& r : res.list) {
+        const std::string at = "resolution." + r.name;
+        if (!r.spacing && spacing == 0)
+            reader.fail(at, "gives no spacing, and [numerics] gives none either",
+                        fmt::format("spacing = h in {}, or numerics.spacing", at));
+        if (r.spacing && h_gis > 0 && *r.spacing != h_gis)
+            reader.fail(at + ".spacing",
+                        fmt::format("{} differs from gis.spacing = {}", *r.spacing, h_gis),
+                        "the same spacing as gis.spacing, or no gis.spacing (each resolution "
+                        "then gives it)");
+        const real dt = r.dt.value_or(time.dt);
+        const real dt_max = r.dt_max.value_or(time.dt_max);
+        if (dt_max >= dt) continue;
+        if (r.dt_max)
+            reader.fail(at + ".dt_max",
+                        fmt::format("{} is smaller than dt = {} ({})", dt_max, dt,
+                                    r.dt ? at + ".dt" : "time.dt"),
+                        "a number >= dt");
+        if (r.dt)
+            reader.fail(at + ".dt",
+                        fmt::format("{} is larger than time.dt_max = {}{}", dt, dt_max,
+                                    time_dt_max_given ? "" : " (the default)"),
+                        fmt::format("a number <= time.dt_max, or a dt_max in {}", at));
+        reader.fail("time.dt_max",
+                    fmt::format("{}{} is smaller than time.dt = {}", dt_max,
+                                time_dt_max_given ? "" : " (the default)", dt),
+                    "a number >= time.dt");
+    }
+}
+
+void apply_resolution(const model::Resolution& r, model::CaseSpec& spec) {
+    if (r.spacing) spec.numerics.spacing = *r.spacing;
+    if (r.dt) spec.time.dt = *r.dt;
+    if (r.dt_max) spec.time.dt_max = *r.dt_max;
+    if (r.end) spec.time.end = *r.end;
+    spec.resolution = r.name;
+}
+
 /// [gis] spacing is the case's node spacing: [numerics] spacing may then be left out, and if it
-/// is given it must be the same.
-real gis_spacing(const Table& top) {
+/// is given it must be the same. It may be left out itself when every resolution gives the
+/// spacing (0 is returned then).
+real gis_spacing(const Table& top, const Resolutions& res) {
     if (!top.has("gis")) return 0;
-    return top.sub("gis").required_number("spacing", positive);
+    const Table gis = top.sub("gis");
+    if (!gis.has("spacing") && res.all_give_spacing()) return 0;
+    return gis.required_number("spacing", positive);
 }
 
 /// A [gis] case builds its bodies and walls from files; primitives would need local coordinates
@@ -960,24 +1104,35 @@ void reject_primitives_with_gis(const Table& top) {
 }
 
 model::CaseSpec read_case(const Reader& reader, const toml::table& root,
-                          const std::filesystem::path& file) {
+                          const std::filesystem::path& file, std::string_view resolution) {
     const Table top(reader, root, "");
     top.allow_only({"case", "time", "output", "numerics", "gravity", "material", "block", "wall",
-                    "probe", "gis", "basal"});
+                    "probe", "gis", "basal", "resolution"});
     reject_primitives_with_gis(top);
     model::CaseSpec spec;
     spec.file = file;
     spec.info = read_info(top.sub("case"));
-    if (const auto t = top.optional_sub("time")) spec.time = read_time(*t);
+    const Resolutions res = read_resolutions(top);
+    const std::optional<std::size_t> chosen = choose_resolution(reader, res, resolution);
+    const auto time = top.optional_sub("time");
+    if (time) spec.time = read_time(*time, res.list.empty());
     if (const auto t = top.optional_sub("output")) spec.output = read_output(*t);
-    const real h_gis = gis_spacing(top);
-    if (h_gis > 0 && !top.has("numerics"))
-        spec.numerics.spacing = h_gis;
-    else
+    const real h_gis = gis_spacing(top, res);
+    // [numerics] may be left out when [gis] or every resolution gives the spacing.
+    if (top.has("numerics") || (h_gis == 0 && !res.all_give_spacing()))
         spec.numerics = read_numerics(top.sub("numerics"), h_gis);
+    if (spec.numerics.spacing == 0) spec.numerics.spacing = h_gis;
+    check_resolutions(reader, res, spec.time, time && time->has("dt_max"), spec.numerics.spacing,
+                      h_gis);
+    if (chosen) apply_resolution(res.list[*chosen], spec);
+    if (spec.numerics.spacing == 0)
+        top.sub("numerics").fail("spacing", "missing required key", positive.describe());
+    spec.resolutions = res.list;
     top.read("gravity", spec.gravity);
     spec.materials = read_materials(top);
-    if (top.has("gis")) spec.gis = read_gis(top.sub("gis"), spec.materials, file.parent_path());
+    if (top.has("gis"))
+        spec.gis =
+            read_gis(top.sub("gis"), spec.materials, file.parent_path(), spec.numerics.spacing);
     for (const Table& t : top.entries("basal"))
         spec.basal.push_back(read_basal(t, spec, spec.basal.size() + 1, file.parent_path()));
     for (const Table& t : top.entries("block"))
@@ -995,7 +1150,8 @@ model::CaseSpec read_case(const Reader& reader, const toml::table& root,
 
 } // namespace
 
-model::CaseSpec parse_case(std::string_view text, const std::filesystem::path& file) {
+model::CaseSpec parse_case(std::string_view text, const std::filesystem::path& file,
+                           std::string_view resolution) {
     const std::string name = file.string();
     toml::table root;
     try {
@@ -1007,10 +1163,10 @@ model::CaseSpec parse_case(std::string_view text, const std::filesystem::path& f
         throw_input_error(fmt::format("{}:{}:{}", name, at.line, at.column), "",
                           "invalid TOML: " + what);
     }
-    return read_case(Reader(name), root, file);
+    return read_case(Reader(name), root, file, resolution);
 }
 
-model::CaseSpec load_case(const std::filesystem::path& file) {
+model::CaseSpec load_case(const std::filesystem::path& file, std::string_view resolution) {
     std::error_code ec;
     std::ifstream in(file, std::ios::binary);
     if (!std::filesystem::is_regular_file(file, ec) || !in)
@@ -1018,7 +1174,7 @@ model::CaseSpec load_case(const std::filesystem::path& file) {
     std::ostringstream text;
     text << in.rdbuf();
     if (in.bad()) throw_input_error(file.string(), "", "cannot read the case file");
-    return parse_case(text.str(), file);
+    return parse_case(text.str(), file, resolution);
 }
 
 } // namespace frana::io

@@ -60,6 +60,16 @@ struct NumericsSpec {
                                   ///< nodes' box are not tessellated (seed 7.1)
 };
 
+/// One named entry of [resolution]: the [numerics] spacing and [time] values it sets in place
+/// of theirs; a value left out keeps the one of [numerics] / [time].
+struct Resolution {
+    std::string name;
+    std::optional<real> spacing; ///< m, > 0
+    std::optional<real> dt;      ///< s, > 0
+    std::optional<real> dt_max;  ///< s, >= the resulting dt
+    std::optional<real> end;     ///< s, > 0
+};
+
 enum class Lattice { cubic, jittered };
 
 /// A region filled with particles of one material.
@@ -89,6 +99,12 @@ struct CaseSpec {
     /// [gis]: the terrain and bodies come from rasters instead of [[block]]s and [[wall]]s.
     std::optional<GisSpec> gis;
     std::vector<SlidingSurface> basal; ///< [[basal]] sliding surfaces, in the order of the file
+    /// [resolution]: every named resolution, in the order of the file (empty: none declared).
+    std::vector<Resolution> resolutions;
+    /// The name of the resolution applied to `numerics` and `time` (empty when the case
+    /// declares none). It is part of the case's identity: summary.json and the checkpoint's
+    /// case hash carry it.
+    std::string resolution;
 };
 
 } // namespace frana::model

@@ -120,6 +120,7 @@ void write_summary(const fsys::path& file, const model::CaseSpec& spec, const Ru
                    const ProbeSet& probes, int threads) {
     nlohmann::ordered_json j;
     j["case"] = spec.info.name;
+    j["resolution"] = spec.resolution.empty() ? nullptr : nlohmann::ordered_json(spec.resolution);
     j["version"] = version_string;
     j["status"] = s.status;
     j["end_time"] = s.end_time;

@@ -1038,3 +1038,194 @@ TEST(CaseToml, ForceProbeNeedsADeclaredWall) {
     EXPECT_EQ(error_of(p), case_file.string() +
                                ": probe: is an integer (expected an array of tables [[probe]])");
 }
+
+// --- [resolution] ------------------------------------------------------------------------------
+
+namespace {
+
+/// Parts whose [resolution] section is `resolution` (after the blocks).
+Parts with_resolutions(const std::string& resolution) {
+    Parts p;
+    p.time = "dt = 1e-3\n";
+    p.tail = "[resolution]\n" + resolution;
+    return p;
+}
+
+const std::string quick_and_paper = "quick = {spacing = 0.025, dt = 2.5e-3}\n"
+                                    "paper = {spacing = 0.01, dt = 5e-4, dt_max = 5e-4, end = 2}\n";
+
+std::string error_at_resolution(const Parts& p, const std::string& resolution) {
+    try {
+        (void)fi::parse_case(p.text(), case_file, resolution);
+    } catch (const frana::InputError& e) {
+        return e.what();
+    }
+    return "<no error>";
+}
+
+} // namespace
+
+TEST(CaseTomlResolution, TheChosenOneOverridesNumericsAndTime) {
+    const Parts p = with_resolutions(quick_and_paper);
+    const fm::CaseSpec paper = fi::parse_case(p.text(), case_file, "paper");
+    EXPECT_EQ(paper.resolution, "paper");
+    EXPECT_EQ(paper.numerics.spacing, 0.01);
+    EXPECT_EQ(paper.time.dt, 5e-4);
+    EXPECT_EQ(paper.time.dt_max, 5e-4);
+    EXPECT_EQ(paper.time.end, 2);
+    const fm::CaseSpec quick = fi::parse_case(p.text(), case_file, "quick");
+    EXPECT_EQ(quick.resolution, "quick");
+    EXPECT_EQ(quick.numerics.spacing, 0.025);
+    EXPECT_EQ(quick.time.dt, 2.5e-3);
+    EXPECT_EQ(quick.time.dt_max, fm::TimeSpec{}.dt_max); // not overridden: [time]'s (the default)
+    EXPECT_EQ(quick.time.end, fm::TimeSpec{}.end);
+    ASSERT_EQ(quick.resolutions.size(), 2U);
+    EXPECT_EQ(quick.resolutions[0].name, "quick");
+    EXPECT_EQ(quick.resolutions[1].name, "paper");
+    EXPECT_EQ(quick.resolutions[1].dt_max, 5e-4);
+    EXPECT_FALSE(quick.resolutions[0].dt_max);
+    // What depends on the spacing follows the resolution: a gauge's default radius is 2 h.
+    Parts g = with_resolutions(quick_and_paper);
+    g.tail = "[[probe]]\nname = \"g\"\nkind = \"gauge\"\nmaterial = \"water\"\npoint = [0, 0]\n" +
+             g.tail;
+    EXPECT_EQ(fi::parse_case(g.text(), case_file, "quick").probes[0].radius, 0.05);
+}
+
+TEST(CaseTomlResolution, WithoutTheFlagTheDefaultElseTheFirstListed) {
+    // First in the file, not first in alphabetical order (a TOML table sorts its keys).
+    const Parts first = with_resolutions("zfine = {spacing = 0.01}\ncoarse = {spacing = 0.02}\n");
+    const fm::CaseSpec s = parse(first);
+    EXPECT_EQ(s.resolution, "zfine");
+    EXPECT_EQ(s.numerics.spacing, 0.01);
+    ASSERT_EQ(s.resolutions.size(), 2U);
+    EXPECT_EQ(s.resolutions[0].name, "zfine");
+
+    const fm::CaseSpec d =
+        parse(with_resolutions("default = \"coarse\"\nzfine = {spacing = 0.01}\ncoarse = "
+                               "{spacing = 0.02}\n"));
+    EXPECT_EQ(d.resolution, "coarse");
+    EXPECT_EQ(d.numerics.spacing, 0.02);
+
+    // Sub-tables [resolution.NAME] are read the same way, in the order of the file.
+    Parts headers;
+    headers.tail = "[resolution.zz]\ndt = 2e-3\n[resolution.aa]\nspacing = 0.02\n";
+    const fm::CaseSpec h = parse(headers);
+    EXPECT_EQ(h.resolution, "zz");
+    EXPECT_EQ(h.time.dt, 2e-3);
+    EXPECT_EQ(h.numerics.spacing, 0.01); // zz gives no spacing: [numerics]'
+}
+
+TEST(CaseTomlResolution, OverriddenKeysMayBeLeftOutOfNumericsAndTime) {
+    Parts p = with_resolutions(quick_and_paper);
+    p.time.clear();
+    p.numerics = "alpha = 1.3\n";
+    const fm::CaseSpec s = parse(p);
+    EXPECT_EQ(s.numerics.spacing, 0.025);
+    EXPECT_EQ(s.numerics.alpha, 1.3);
+    // No [numerics] at all.
+    const std::string text = "[case]\nname = \"t\"\n" + p.materials + p.blocks + p.tail;
+    EXPECT_EQ(fi::parse_case(text, case_file, "paper").numerics.spacing, 0.01);
+}
+
+TEST(CaseTomlResolution, ACaseWithoutResolutionIsUnchanged) {
+    const fm::CaseSpec s = parse(Parts{});
+    EXPECT_TRUE(s.resolution.empty());
+    EXPECT_TRUE(s.resolutions.empty());
+    EXPECT_EQ(s.numerics.spacing, 0.01);
+}
+
+TEST(CaseTomlResolution, EveryBadEntryNamesItsKey) {
+    struct Bad {
+        const char* resolution;
+        const char* key;
+        const char* words;
+    };
+    const Bad cases[] = {
+        {"quick = {spacing = 0}\n", "resolution.quick.spacing", "out of range"},
+        {"quick = {spacing = \"fine\"}\n", "resolution.quick.spacing", "is a string"},
+        {"quick = {dt = -1e-3}\n", "resolution.quick.dt", "out of range"},
+        {"quick = {dt_max = 0}\n", "resolution.quick.dt_max", "out of range"},
+        {"quick = {end = 0}\n", "resolution.quick.end", "out of range"},
+        {"quick = {end = nan}\n", "resolution.quick.end", "not finite"},
+        {"quick = {dt = 1e-3, dt_max = 5e-4}\n", "resolution.quick.dt_max",
+         "smaller than dt = 0.001 (resolution.quick.dt)"},
+        {"quick = {dt_max = 5e-4}\n", "resolution.quick.dt_max",
+         "smaller than dt = 0.001 (time.dt)"},
+        {"quick = {dt = 0.05}\n", "resolution.quick.dt",
+         "larger than time.dt_max = 0.01 (the default)"},
+        {"quick = {spacing = 0.02, spcing = 0.01}\n", "resolution.quick.spcing",
+         "unknown key (expected one of spacing, dt, dt_max, end)"},
+        {"quick = 0.02\n", "resolution.quick", "is a float (expected a table)"},
+        {"default = \"fine\"\nquick = {}\npaper = {}\n", "resolution.default",
+         "unknown resolution \"fine\" (expected the name of a listed resolution: one of quick, "
+         "paper)"},
+        {"default = 1\nquick = {}\n", "resolution.default", "is an integer"},
+        {"default = \"quick\"\n", "resolution", "lists no resolution"},
+        {"", "resolution", "lists no resolution"},
+    };
+    for (const Bad& bad : cases) {
+        SCOPED_TRACE(bad.resolution);
+        const std::string message = error_of(with_resolutions(bad.resolution));
+        expect_error_at(message, bad.key);
+        EXPECT_THAT(message, HasSubstr(bad.words));
+    }
+    // Every resolution is checked, not only the one chosen.
+    const std::string message = error_at_resolution(
+        with_resolutions("quick = {spacing = 0.02}\npaper = {end = -1}\n"), "quick");
+    expect_error_at(message, "resolution.paper.end");
+    // A resolution without a spacing needs the one of [numerics].
+    Parts p = with_resolutions("quick = {spacing = 0.02}\npaper = {dt = 1e-3}\n");
+    p.numerics = "alpha = 1.4\n";
+    EXPECT_EQ(error_of(p), case_file.string() +
+                               ": resolution.paper: gives no spacing, and [numerics] gives none "
+                               "either (expected spacing = h in resolution.paper, or "
+                               "numerics.spacing)");
+    // [time] itself, where no resolution overrides dt or dt_max, is checked as without them.
+    Parts t = with_resolutions("quick = {spacing = 0.02}\n");
+    t.time = "dt = 1e-3\ndt_max = 5e-4\n";
+    expect_error_at(error_of(t), "time.dt_max");
+    t.tail = "[resolution]\nquick = {dt_max = 1e-3}\n";
+    EXPECT_EQ(error_of(t), "<no error>");
+    // The block-size check uses the chosen spacing.
+    expect_error_at(error_at_resolution(with_resolutions("quick = {spacing = 0.06}\n"), "quick"),
+                    "block[1]");
+}
+
+TEST(CaseTomlResolution, TheFlagMustNameAListedResolution) {
+    EXPECT_EQ(error_at_resolution(with_resolutions(quick_and_paper), "fine"),
+              case_file.string() +
+                  ": --resolution: unknown resolution \"fine\" (expected one of quick, paper)");
+    const std::string message = error_at_resolution(Parts{}, "quick");
+    expect_error_at(message, "--resolution");
+    EXPECT_THAT(message, HasSubstr("\"quick\" asked for, but the case has no [resolution]"));
+}
+
+namespace {
+const std::string gis_case = "[case]\nname = \"g\"\n"
+                             "[[material]]\nname = \"rock\"\nmodel = \"newtonian\"\n"
+                             "density = 2500\nviscosity = 1\n"
+                             "[gis]\ndem = \"dem.tif\"\ncrs = \"EPSG:32633\"\n";
+} // namespace
+
+TEST(CaseTomlResolution, GisSpacingAgreesOrComesFromTheResolution) {
+    // No gis.spacing: every resolution gives it, and it is the [gis] grid's spacing too.
+    const std::string from_resolution =
+        gis_case + "[resolution]\nquick = {spacing = 20}\npaper = {spacing = 5, dt = 1e-3}\n";
+    const fm::CaseSpec paper = fi::parse_case(from_resolution, case_file, "paper");
+    ASSERT_TRUE(paper.gis);
+    EXPECT_EQ(paper.gis->spacing, 5);
+    EXPECT_EQ(paper.numerics.spacing, 5);
+    EXPECT_EQ(fi::parse_case(from_resolution, case_file).gis->spacing, 20);
+    // gis.spacing given: a resolution may change the time step only, or repeat the spacing.
+    const std::string with_spacing = gis_case + "spacing = 10\n";
+    const fm::CaseSpec s = fi::parse_case(
+        with_spacing + "[resolution]\nquick = {dt = 5e-3, spacing = 10}\n", case_file);
+    EXPECT_EQ(s.gis->spacing, 10);
+    EXPECT_EQ(s.time.dt, 5e-3);
+    const std::string file = case_file.string() + ": ";
+    EXPECT_THAT(error_of(with_spacing + "[resolution]\nquick = {spacing = 5}\n"),
+                StartsWith(file + "resolution.quick.spacing: 5 differs from gis.spacing = 10"));
+    // No gis.spacing and a resolution without one: gis.spacing is required as without them.
+    EXPECT_THAT(error_of(gis_case + "[resolution]\nquick = {spacing = 5}\npaper = {dt = 1e-3}\n"),
+                StartsWith(file + "gis.spacing: missing required key"));
+}
