@@ -19,10 +19,6 @@ namespace frana::model {
 
 namespace {
 
-int intervals(real length, real h) {
-    return std::max(1, static_cast<int>(std::lround(length / h)));
-}
-
 [[noreturn]] void no_geometry(const SlidingSurface& s) {
     throw std::logic_error(s.name + ": the [gis] sliding surface has no geometry until the case "
                                     "is prepared (it must be replaced by its height field)");
@@ -55,21 +51,15 @@ bool push_out(const HeightFieldSurface& s, Vec3& p, Vec3& v, real inset) {
 /// The plane's lattice (Wall.cpp's plane sampling); each node gets its share of the lattice
 /// cells around it: a whole cell inside, half a cell on an edge, a quarter at a corner.
 index_t sample(const PlaneWall& w, real h, index_t id, ParticleCloud& cloud) {
-    Vec3 t1, t2;
-    tangent_frame(w.normal, t1, t2);
-    const int na = intervals(w.hi[0] - w.lo[0], h), nb = intervals(w.hi[1] - w.lo[1], h);
-    const real da = (w.hi[0] - w.lo[0]) / na, db = (w.hi[1] - w.lo[1]) / nb;
-    for (int j = 0; j <= nb; ++j)
-        for (int i = 0; i <= na; ++i) {
-            NodeInit node;
-            node.position = w.point + (w.lo[0] + i * da) * t1 + (w.lo[1] + j * db) * t2;
-            node.flags = NodeFlag::basal;
-            node.normal = w.normal;
-            node.boundary = id;
-            node.area = da * db * (i == 0 || i == na ? 0.5 : 1.0) * (j == 0 || j == nb ? 0.5 : 1.0);
-            cloud.add(node);
-        }
-    return static_cast<index_t>((na + 1) * (nb + 1));
+    return plane_lattice(w, h, [&](const Vec3& position, real area) {
+        NodeInit node;
+        node.position = position;
+        node.flags = NodeFlag::basal;
+        node.normal = w.normal;
+        node.boundary = id;
+        node.area = area;
+        cloud.add(node);
+    });
 }
 
 /// One piece of a triangle's subdivision: its centroid and its exact share of the area.

@@ -100,20 +100,14 @@ index_t sample(const BoxWall& w, real h, index_t id, ParticleCloud& cloud) {
 }
 
 index_t sample(const PlaneWall& w, real h, index_t id, ParticleCloud& cloud) {
-    Vec3 t1, t2;
-    tangent_frame(w.normal, t1, t2);
-    const int na = intervals(w.hi[0] - w.lo[0], h), nb = intervals(w.hi[1] - w.lo[1], h);
-    const real da = (w.hi[0] - w.lo[0]) / na, db = (w.hi[1] - w.lo[1]) / nb;
-    for (int j = 0; j <= nb; ++j)
-        for (int i = 0; i <= na; ++i) {
-            NodeInit node;
-            node.position = w.point + (w.lo[0] + i * da) * t1 + (w.lo[1] + j * db) * t2;
-            node.flags = NodeFlag::wall;
-            node.normal = w.normal;
-            node.boundary = id;
-            cloud.add(node);
-        }
-    return static_cast<index_t>((na + 1) * (nb + 1));
+    return plane_lattice(w, h, [&](const Vec3& position, real) {
+        NodeInit node;
+        node.position = position;
+        node.flags = NodeFlag::wall;
+        node.normal = w.normal;
+        node.boundary = id;
+        cloud.add(node);
+    });
 }
 
 index_t sample(const MeshWall& w, real h, index_t id, ParticleCloud& cloud) {

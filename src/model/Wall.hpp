@@ -2,7 +2,9 @@
 // Rigid walls: the inner faces of a box (a tank, a flume), finite planes and triangulated
 // surfaces (obstacles, dams). A wall is sampled as fixed wall nodes at the node spacing; its
 // solid region is what no particle or kept tet may enter.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <variant>
@@ -62,6 +64,26 @@ bool push_out(const Wall& wall, Vec3& p, Vec3& v, real inset);
 bool push_out(const BoxWall& wall, Vec3& p, Vec3& v, real inset);
 bool push_out(const PlaneWall& wall, Vec3& p, Vec3& v, real inset);
 bool push_out(const MeshWall& wall, Vec3& p, Vec3& v, real inset);
+
+/// The node lattice of a finite plane at spacing close to h: each side of its extent divided
+/// into round(L/h) equal intervals (at least one). Calls f(position, area) for every node, row
+/// by row, with its share of the lattice cells (a whole cell inside, half on an edge, a quarter
+/// at a corner), and returns the number of nodes. Walls and sliding surfaces share it.
+template <typename F>
+index_t plane_lattice(const PlaneWall& w, real h, F&& f) {
+    const auto intervals = [h](real length) {
+        return std::max(1, static_cast<int>(std::lround(length / h)));
+    };
+    Vec3 t1, t2;
+    tangent_frame(w.normal, t1, t2);
+    const int na = intervals(w.hi[0] - w.lo[0]), nb = intervals(w.hi[1] - w.lo[1]);
+    const real da = (w.hi[0] - w.lo[0]) / na, db = (w.hi[1] - w.lo[1]) / nb;
+    for (int j = 0; j <= nb; ++j)
+        for (int i = 0; i <= na; ++i)
+            f(Vec3(w.point + (w.lo[0] + i * da) * t1 + (w.lo[1] + j * db) * t2),
+              da * db * (i == 0 || i == na ? 0.5 : 1.0) * (j == 0 || j == nb ? 0.5 : 1.0));
+    return static_cast<index_t>((na + 1) * (nb + 1));
+}
 
 /// Appends the wall's nodes at spacing close to h (each side of a box or plane divided into
 /// round(L/h) equal intervals, at least one; a mesh as surface_sampling.hpp says), flagged
