@@ -1,7 +1,9 @@
 #include "gis/nodes.hpp"
 
 #include <cmath>
+#include <memory>
 
+#include "model/SlidingSurface.hpp"
 #include "model/flags.hpp"
 
 namespace frana::gis::pipeline {
@@ -52,19 +54,15 @@ index_t fill_column(model::ParticleCloud& cloud, const NodeGrid& grid,
 }
 
 void add_basal_nodes(PreparedCase& p) {
-    const model::HeightField& s = p.data.sliding_surface;
-    for (index_t j = 0; j < s.ny(); ++j)
-        for (index_t i = 0; i < s.nx(); ++i) {
-            if (!std::isfinite(s.node(i, j))) continue;
-            model::NodeInit node;
-            node.position = s.node_position(i, j);
-            node.flags = model::NodeFlag::basal;
-            node.normal = s.node_normal(i, j);
-            if (!node.normal.allFinite()) node.normal = Vec3::UnitZ();
-            node.boundary = 0;
-            p.cloud.add(node);
-            ++p.basal_nodes;
-        }
+    // The solver's own sampling of a height field: one node per grid node that has a complete
+    // grid triangle around it, with the area-weighted normal of the triangles around it and a
+    // third of each one's area, so that the slip law acts over the area each node stands for.
+    // Boundary id 0: `frana run` moves them to the index of the [gis] entry of [[basal]].
+    model::SlidingSurface surface;
+    surface.name = "the [gis] sliding surface";
+    surface.geometry =
+        model::HeightFieldSurface{std::make_shared<model::HeightField>(p.data.sliding_surface), {}};
+    p.basal_nodes += model::sample_sliding_surface(surface, p.grid.h, 0, p.cloud);
 }
 
 /// Wall nodes: a top layer at the crest over the footprint, and columns down to the terrain

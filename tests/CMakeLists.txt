@@ -40,6 +40,10 @@ add_test(NAME cli.gis_prepare
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gis_prepare.sh $<TARGET_FILE:frana>
                  ${CMAKE_CURRENT_BINARY_DIR}/output/cli_gis_prepare)
 set_tests_properties(cli.gis_prepare PROPERTIES LABELS unit)
+add_test(NAME cli.gis_run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gis_run.sh $<TARGET_FILE:frana>
+                 ${CMAKE_CURRENT_BINARY_DIR}/output/cli_gis_run)
+set_tests_properties(cli.gis_run PROPERTIES LABELS unit)
 add_test(NAME cli.resolution
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resolution.sh $<TARGET_FILE:frana>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/output/cli_resolution)

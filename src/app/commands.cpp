@@ -30,21 +30,10 @@
 namespace frana::app {
 
 using sim::block_volume_by_material;
+using sim::build_initial_state;
 using sim::InitialState;
 
 namespace {
-
-/// The case's state before its first step, as sim::build_initial_state makes it, but from the
-/// case as loaded here: with the resolution that --resolution chose.
-InitialState initial_state(model::CaseSpec spec, int threads) {
-    Stopwatch clock;
-    model::ParticleCloud cloud = model::seed_particles(spec);
-    const double seeding = clock.seconds();
-    model::Solids solids = model::case_solids(spec);
-    mesh::Mesher mesher(mesh::mesher_params(spec.numerics, threads));
-    mesher.remesh(cloud, solids);
-    return {std::move(spec), std::move(cloud), std::move(solids), std::move(mesher), seeding};
-}
 
 /// A checkpoint written at another resolution of the case is refused by its case hash, and the
 /// message would speak of a changed case file; name the resolution instead. Anything else
@@ -161,7 +150,7 @@ int info(const std::filesystem::path& case_file, const CommonOptions& options) {
     model::CaseSpec loaded = io::load_case(case_file, options.resolution);
     if (loaded.gis) return gis_info(loaded, options);
     const ThreadLimit limit(options.threads);
-    const InitialState s = initial_state(std::move(loaded), limit.threads());
+    const InitialState s = build_initial_state(std::move(loaded), limit.threads());
     const auto& spec = s.spec;
     const auto& m = s.mesher.mesh();
     const index_t nmat = spec.materials.size();
@@ -252,7 +241,7 @@ int prepare(const std::filesystem::path& case_file, const std::filesystem::path&
     model::CaseSpec loaded = io::load_case(case_file, options.resolution);
     if (loaded.gis) return gis_prepare(loaded, out, options);
     const ThreadLimit limit(options.threads);
-    const InitialState s = initial_state(std::move(loaded), limit.threads());
+    const InitialState s = build_initial_state(std::move(loaded), limit.threads());
     const auto& spec = s.spec;
     const auto& m = s.mesher.mesh();
     const index_t nmat = spec.materials.size();
@@ -304,7 +293,6 @@ int prepare(const std::filesystem::path& case_file, const std::filesystem::path&
 int run(const std::filesystem::path& case_file, const std::filesystem::path& out,
         const CommonOptions& options, const RunCommandOptions& run_options) {
     model::CaseSpec loaded = io::load_case(case_file, options.resolution);
-    if (loaded.gis) return gis_run(loaded, out, options);
     // Said before the run, not only in summary.json: a log shows at once which one is running.
     if (!loaded.resolution.empty()) {
         fmt::print("{}: {}\n", loaded.info.name, describe_resolution(loaded));
@@ -315,7 +303,6 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
     const std::string resume_flags =
         loaded.resolution.empty() ? std::string() : " --resolution " + loaded.resolution;
     const ThreadLimit limit(options.threads);
-    InitialState s = initial_state(std::move(loaded), limit.threads());
     sim::RunOptions ro;
     ro.out = out;
     ro.threads = limit.threads();
@@ -324,6 +311,15 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
     ro.progress_terminal = isatty(fileno(stderr)) != 0;
     ro.case_hash = hash;
     ro.restart = run_options.restart;
+    // A [gis] case is prepared into OUT first (as `frana prepare` does); its outputs then carry
+    // the origin and CRS of the prepared grid.
+    InitialState s = [&] {
+        if (!loaded.gis) return build_initial_state(std::move(loaded), limit.threads());
+        GisRunState g = gis_run_state(std::move(loaded), out, limit.threads());
+        ro.georeference = std::move(g.georeference);
+        std::fflush(stdout);
+        return std::move(g.state);
+    }();
     sim::Simulation simulation(std::move(s.spec), std::move(s.cloud), std::move(s.solids),
                                std::move(s.mesher), ro);
     const sim::RunSummary r = simulation.run();

@@ -1,5 +1,9 @@
 #include "app/gis_commands.hpp"
 
+#include <memory>
+#include <optional>
+#include <variant>
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -16,6 +20,7 @@
 #include "io/vtk_output.hpp"
 #include "mesh/Mesher.hpp"
 #include "mesh/boundary.hpp"
+#include "model/seeding.hpp"
 
 namespace frana::app {
 
@@ -119,11 +124,11 @@ int gis_info(const model::CaseSpec& spec, const CommonOptions& options) {
     return 0;
 }
 
-int gis_prepare(const model::CaseSpec& spec, const std::filesystem::path& out,
-                const CommonOptions& options) {
-    const ThreadLimit limit(options.threads);
-    Stopwatch clock;
-    const Prepared p = prepare_and_mesh(spec, limit.threads());
+namespace {
+
+/// Writes the prepared case to OUT (each file atomically) and prints its summary.
+void write_prepared(const model::CaseSpec& spec, const std::filesystem::path& out,
+                    const Prepared& p, const Stopwatch& clock) {
     const gis::PreparedCase& g = p.gis;
     // Everything that can fail on input has been done; now the files, each atomically.
     const std::string releases = gis::outlines_geojson(g, spec, true);
@@ -147,17 +152,90 @@ int gis_prepare(const model::CaseSpec& spec, const std::filesystem::path& out,
     io::write_text_atomically(out / "prepare.json", j.dump(2) + "\n");
     print_summary(spec, g);
     fmt::print("prepared {} -> {}\n", spec.info.name, out.string());
+}
+
+/// The index in spec.basal of the [gis] sliding surface, whose [[basal]] entry holds the slip
+/// laws. Throws InputError if there is none, or more than one, or another kind of surface
+/// (the pipeline samples only the [gis] one as basal nodes).
+std::size_t gis_surface_index(const model::CaseSpec& spec) {
+    const std::string file = spec.file.string();
+    std::optional<std::size_t> index;
+    for (std::size_t k = 0; k < spec.basal.size(); ++k) {
+        const auto& s = spec.basal[k];
+        if (!std::holds_alternative<model::GisSurface>(s.geometry))
+            throw_input_error(file, fmt::format("basal[{}]", k + 1),
+                              "a [gis] case runs on its own sliding surface only",
+                              "surface = \"gis\" (the DEM, with the rupture surfaces under the "
+                              "releases)");
+        if (index)
+            throw_input_error(
+                file, fmt::format("basal[{}]", k + 1),
+                fmt::format("a second surface = \"gis\" (basal[{}] is one)", *index + 1),
+                "one [[basal]] surface = \"gis\" with a slip law per material");
+        index = k;
+    }
+    if (!index)
+        throw_input_error(file, "basal",
+                          "a [gis] case needs its sliding surface declared to run (the slip laws "
+                          "live there)",
+                          "[[basal]] surface = \"gis\" with slip = [{material = \"...\", "
+                          "h_slip = ..., friction_angle = ...}]");
+    return *index;
+}
+
+/// The prepared nodes with the boundary ids the solver reads: basal nodes on the [gis] entry
+/// of spec.basal, and wall nodes on none (the [[gis.wall]]s are not model::Walls: their nodes
+/// are fixed no-slip nodes, and a wall id would index the case's empty wall list).
+model::ParticleCloud with_run_boundary_ids(const model::ParticleCloud& c, index_t basal_id) {
+    model::ParticleCloud out;
+    out.reserve(c.size());
+    for (index_t i = 0; i < c.size(); ++i) {
+        model::NodeInit node;
+        node.position = c.position()[i];
+        node.velocity = c.velocity()[i];
+        node.pressure = c.pressure()[i];
+        node.material = c.material()[i];
+        node.flags = c.flags()[i];
+        node.volume = c.volume()[i];
+        node.normal = c.normal()[i];
+        node.boundary = c.boundary()[i];
+        node.area = c.area()[i];
+        if (c.has(i, model::NodeFlag::basal)) node.boundary = basal_id;
+        if (c.has(i, model::NodeFlag::wall)) node.boundary = invalid_index;
+        out.add(node);
+    }
+    return out;
+}
+
+} // namespace
+
+int gis_prepare(const model::CaseSpec& spec, const std::filesystem::path& out,
+                const CommonOptions& options) {
+    const ThreadLimit limit(options.threads);
+    Stopwatch clock;
+    write_prepared(spec, out, prepare_and_mesh(spec, limit.threads()), clock);
     return 0;
 }
 
-int gis_run(const model::CaseSpec& spec, const std::filesystem::path& out,
-            const CommonOptions& options) {
-    gis_prepare(spec, out, options);
-    throw_input_error(spec.file.string(), "gis",
-                      fmt::format("the case is prepared in {}, but this version of frana cannot "
-                                  "run on a sliding surface yet (they arrive with basal slip)",
-                                  out.string()),
-                      "frana prepare for [gis] cases; frana run for [[block]] cases");
+GisRunState gis_run_state(model::CaseSpec spec, const std::filesystem::path& out, int threads) {
+    const std::size_t surface = gis_surface_index(spec);
+    Stopwatch clock;
+    Prepared p = prepare_and_mesh(spec, threads);
+    write_prepared(spec, out, p, clock);
+    gis::PreparedCase& g = p.gis;
+    double seconds = 0;
+    for (const auto& t : g.timings)
+        if (t.name != "tessellation") seconds += t.seconds;
+    // The [gis] entry keeps its slip laws and gets the prepared sliding surface as its
+    // geometry: the solids (alpha shape, push-out) and the solver then see the same surface
+    // the basal nodes were sampled on.
+    spec.basal[surface].geometry = model::HeightFieldSurface{
+        std::make_shared<const model::HeightField>(g.data.sliding_surface), {}};
+    model::ParticleCloud cloud = with_run_boundary_ids(g.cloud, static_cast<index_t>(surface));
+    model::Solids solids = model::case_solids(spec);
+    io::Georeference georeference{g.origin, g.crs_wkt};
+    return {{std::move(spec), std::move(cloud), std::move(solids), std::move(p.mesher), seconds},
+            std::move(georeference)};
 }
 
 } // namespace frana::app

@@ -322,7 +322,10 @@ RunSummary Simulation::run() {
         Stopwatch c;
         if (spec_.output.vtk) {
             const auto file = options_.out / "vtk" / fmt::format("step_{:05}.vtu", at_step);
-            io::write_vtu(file, cloud_, *mesh, time);
+            if (options_.georeference)
+                io::write_vtu(file, cloud_, *mesh, time, *options_.georeference);
+            else
+                io::write_vtu(file, cloud_, *mesh, time);
             series.add(time, file);
         }
         while (next_output <= time + 1e-9 * spec_.output.every) next_output += spec_.output.every;

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "io/vtk_output.hpp"
 #include "mesh/Mesher.hpp"
 #include "model/CaseSpec.hpp"
 #include "model/ParticleCloud.hpp"
@@ -38,6 +39,9 @@ struct RunOptions {
     bool progress_terminal = true; ///< one self-overwriting line with ETA (a terminal)
     std::string case_hash; ///< of the case file: stored in and checked against the checkpoint
     bool restart = false;  ///< continue from out/checkpoint.h5
+    /// Origin and CRS of a georeferenced ([gis]) case: written into every vtk/step_NNNNN.vtu as
+    /// in OUT/initial.vtu, so that the steps can be placed back in the CRS.
+    std::optional<io::Georeference> georeference;
 };
 
 struct RunTimings {

@@ -6,8 +6,7 @@
 
 namespace frana::sim {
 
-InitialState build_initial_state(const std::filesystem::path& case_file, int threads) {
-    model::CaseSpec spec = io::load_case(case_file);
+InitialState build_initial_state(model::CaseSpec spec, int threads) {
     Stopwatch clock;
     model::ParticleCloud cloud = model::seed_particles(spec);
     const double seeding = clock.seconds();
@@ -15,6 +14,10 @@ InitialState build_initial_state(const std::filesystem::path& case_file, int thr
     mesh::Mesher mesher(mesh::mesher_params(spec.numerics, threads));
     mesher.remesh(cloud, solids);
     return {std::move(spec), std::move(cloud), std::move(solids), std::move(mesher), seeding};
+}
+
+InitialState build_initial_state(const std::filesystem::path& case_file, int threads) {
+    return build_initial_state(io::load_case(case_file), threads);
 }
 
 std::vector<real> block_volume_by_material(const model::CaseSpec& spec) {

@@ -17,7 +17,11 @@ struct InitialState {
     double seeding_seconds = 0;
 };
 
-/// Loads the case, seeds its particles and tessellates them once.
+/// Seeds the particles of a loaded case ([[block]]s, walls, sliding surfaces) and tessellates
+/// them once. A [gis] case is prepared by the GIS pipeline instead (app/gis_commands).
+InitialState build_initial_state(model::CaseSpec spec, int threads);
+
+/// Loads the case, then as above.
 InitialState build_initial_state(const std::filesystem::path& case_file, int threads);
 
 /// Geometric volume of each material's blocks (before clipping), by material id.

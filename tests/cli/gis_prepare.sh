@@ -117,12 +117,15 @@ check "info exits 0" [ $? -eq 0 ]
 check "info prints counts" grep -q 'basal .* nodes' "$work/info.stdout"
 check "info prints volumes" grep -q 'reservoir lake' "$work/info.stdout"
 
-"$frana" run "$work/case.toml" -o "$work/run" > /dev/null 2> "$work/run.stderr"
+# `frana run` prepares the case itself (tests/cli/gis_run.sh checks the run): two steps here,
+# the water of the lake (no slip law: no-slip) and the rock on one sliding surface.
+"$frana" run "$work/case.toml" -o "$work/run" --threads 2 --quiet --end-time 0.002 \
+  > /dev/null 2> "$work/run.stderr"
 code=$?
-check "run stops with exit 1" [ $code -eq 1 ]
-check "run says why in one line" [ "$(wc -l < "$work/run.stderr")" -eq 1 ]
-check "run names basal slip" grep -q 'basal slip' "$work/run.stderr"
+check "run exits 0" [ $code -eq 0 ]
+[ $code -eq 0 ] || cat "$work/run.stderr"
 check "run prepared the case" [ -s "$work/run/case.h5" ]
+check "run completed" grep -q '"status": "completed"' "$work/run/summary.json"
 
 # Bad input: exit 1, one line naming the case file, the key and the problem; nothing written.
 bad() { # bad NAME WORDS CASE_TEXT

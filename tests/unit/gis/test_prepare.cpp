@@ -112,6 +112,21 @@ TEST_F(GisPrepare, ParaboloidRuptureOnInclinedPlaneHasItsVolume) {
     EXPECT_NEAR(s.z(cx, cy), plane(CX, CY) - D, 0.0041);
     const frana::Vec3 n_plane = frana::Vec3(-slope, 0, 1).normalized();
     EXPECT_LT((s.node_normal(5, 5) - n_plane).norm(), 1e-9);
+    // Their tributary areas (the solver's slip acts over them): a third of each grid triangle
+    // around a node, so h^2 sqrt(1 + slope^2) on the plane, and in all the area of the
+    // triangulated surface, a little more than the plane's over the release's bowl.
+    const frana::index_t node55 = 5 + 5 * 117; // the basal nodes come first, row by row
+    ASSERT_TRUE(p.cloud.has(node55, frana::model::NodeFlag::basal));
+    EXPECT_NEAR(p.cloud.area()[node55], h * h * std::sqrt(1 + slope * slope), 1e-9);
+    double basal_area = 0;
+    for (frana::index_t i = 0; i < p.cloud.size(); ++i)
+        if (p.cloud.has(i, frana::model::NodeFlag::basal)) {
+            EXPECT_GT(p.cloud.area()[i], 0);
+            basal_area += p.cloud.area()[i];
+        }
+    const double plane_area = 116 * 96 * h * h * std::sqrt(1 + slope * slope);
+    EXPECT_GT(basal_area, plane_area);
+    EXPECT_LT(basal_area, 1.01 * plane_area);
     // Every particle lies between the sliding surface and the pre-event surface.
     const auto& t = p.data.terrain;
     for (frana::index_t i = 0; i < p.cloud.size(); ++i) {
