@@ -46,6 +46,10 @@ struct NumericsSpec {
     real N = 1000;      ///< rheology regularisation, 1/s
     real N_slip = 1000; ///< slip-law regularisation, s/m
     real penalty = 1e7; ///< 1/eps of the no-flux penalty
+    /// The convective term of the Eulerian basal nodes (seed 5.28). Off by default: lagged in
+    /// the Picard iteration it is explicit central convection, and the iteration diverged on a
+    /// spreading mass (docs/basal-slip.md).
+    bool basal_convection = false;
     std::string scheme = "fractional_step";
     /// c of the incremental scheme's pressure stabilisation tau = (c rho/dt + ...)^-1
     /// (FractionalStepParams::stabilisation); 0 = none. docs/solver-notes.md has the

@@ -252,8 +252,21 @@ void FractionalStep::update_slip_blocks() {
         // the tet's strain rate and pressure over h_slip, and tan(phi_b).
         real viscous = 0, tan_phi = 0;
         int pairs = 0;
+        // The convective term of seed 5.28 (c = v on basal nodes, 0 on the Lagrangian ones) by
+        // nodal integration, like K_slip: (K_c v)_a = m_a (grad v)_a v_a, with (grad v)_a the
+        // volume-weighted mean of the gradients of the node's tets. The consistent element
+        // form rho grad(v_e) sum_c integral(N_a N_c) v_c, lagged, blew up at the rim of a
+        // spreading mass: a sliver's gradient is of order v / (its height), and dt times it
+        // exceeds 1 there.
+        fem::Mat3 gradient = fem::Mat3::Zero();
+        real volume = 0;
         for (index_t slot : pattern_.row_slots(eq)) {
             const index_t k = slot / 4;
+            const real vol = fem::measure(tet_[k].geometry);
+            fem::Mat3 g = loads_[k].coupling_gradient;
+            g.diagonal() = loads_[k].gradient_diagonal;
+            gradient += vol * g;
+            volume += vol;
             for (index_t material : tet_material_[k]) {
                 if (material < 0) continue;
                 const Slip& law = slip_[node.surface][material];
@@ -266,6 +279,8 @@ void FractionalStep::update_slip_blocks() {
         }
         viscous /= pairs;
         tan_phi /= pairs;
+        node.convection =
+            params_.basal_convection && volume > 0 ? Vec3(gradient * v / volume) : Vec3::Zero();
         // p+ tan(phi_b) (1 - exp(-N_s u)) / u, whose limit at u -> 0 is p+ tan(phi_b) N_s.
         const real x = ns * u;
         const real threshold = x > 1e-12 ? -std::expm1(-x) / u : ns;
@@ -397,14 +412,8 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
         for (int a = 0; a < 4; ++a) tet_material_[k][a] = cloud.is_fixed(t[a]) ? -1 : mat[t[a]];
         tet_[k].rho = element_density(cloud, t, materials_);
         real sum = 0;
-        unsigned mask = 0;
-        for (int a = 0; a < 4; ++a) {
-            const index_t eq = pattern_.tet_equations(k)[a];
-            sum += p_old_[eq];
-            if (basal_slot_[eq] != invalid_index) mask |= 1U << a;
-        }
+        for (index_t eq : pattern_.tet_equations(k)) sum += p_old_[eq];
         loads_[k].p_old_sum = sum;
-        loads_[k].basal_mask = mask;
     });
     node_.resize(nn);
     node_load_.resize(nn);
@@ -477,14 +486,12 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
         // - per node, the volume and the projection pi of grad p^n (volume-weighted mean of the
         //   element gradients), the lumped mass, and the right-hand sides of the momentum
         //   predictor, M (v^n / dt + g) - (lagged coupling) + D^T p^n - K_c v^k, with
-        //   (D^T q)_(b,i) = integral q dN_b/dx_i = |V|/4 dN_b/dx_i sum_a q_a and the convective
-        //   term of an element with slipping basal nodes c (seed 5.28, c = v there, 0 at the
-        //   Lagrangian nodes) (K_c v)_a = integral rho N_a (c . grad) v
-        //   = rho grad v sum_c integral(N_a N_c) v_c, integral N_a N_c = |V| (1 + delta_ac) / 20;
+        //   (D^T q)_(b,i) = integral q dN_b/dx_i = |V|/4 dN_b/dx_i sum_a q_a and K_c the
+        //   convective term of the slipping basal nodes (update_slip_blocks);
         // - the node-major momentum system from the three scalar rows and the slip blocks, with
         //   the Dirichlet velocities eliminated row by row.
-        using Terms = fem::P1Pattern::RowTerms<4, 14>;
-        pattern_.assemble_rows<4, 14>(
+        using Terms = fem::P1Pattern::RowTerms<4, 11>;
+        pattern_.assemble_rows<4, 11>(
             {&momentum_matrix_[0], &momentum_matrix_[1], &momentum_matrix_[2], &pressure_matrix_},
             [&](index_t k, index_t a) -> Terms {
                 const TetState& e = tet_[k];
@@ -510,26 +517,17 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                                            g(a, 2) * l.coupling_gradient(2, i));
                 const real q = 0.25 * vol * l.p_old_sum;
                 for (int i = 0; i < 3; ++i) t.vector[8 + i] = q * g(a, i);
-                if (l.basal_mask == 0) {
-                    t.vector.tail<3>().setZero();
-                    return t;
-                }
-                const auto& eqs = pattern_.tet_equations(k);
-                Vec3 carried = Vec3::Zero();
-                for (int b = 0; b < 4; ++b)
-                    if ((l.basal_mask >> b) & 1U)
-                        carried += ((b == a ? 2.0 : 1.0) * vol / 20.0) * node_[eqs[b]].v;
-                fem::Mat3 grad_v = l.coupling_gradient;
-                grad_v.diagonal() = l.gradient_diagonal;
-                t.vector.tail<3>() = -e.rho * (grad_v * carried);
                 return t;
             },
-            [&](index_t eq, const Eigen::Matrix<real, 14, 1>& s) {
+            [&](index_t eq, const Eigen::Matrix<real, 11, 1>& s) {
                 for (int i = 0; i < 3; ++i) projection_[i][eq] = s[1 + i] / s[0];
                 mass_[eq] = s[4];
+                const index_t b = basal_slot_[eq];
+                const Vec3 convection = b == invalid_index ? Vec3::Zero() : basal_[b].convection;
                 for (int i = 0; i < 3; ++i)
                     momentum_rhs_[i][eq] =
-                        s[4] * (v_old_[i][eq] / dt + gravity[i]) - s[5 + i] + s[8 + i] + s[11 + i];
+                        s[4] * (v_old_[i][eq] / dt + gravity[i] - convection[i]) - s[5 + i] +
+                        s[8 + i];
                 fill_momentum_rows(eq);
             });
         report.assembly_seconds += clock.seconds();
@@ -558,10 +556,17 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
         // the free surface. The tau term is the stabilisation of the incremental form: it
         // vanishes for a pressure whose gradient is continuous (a linear one, hydrostatic
         // included), so it does not disturb the state it is meant to keep.
+        //
+        // The divergence is that of the mesh's velocity, in which the Eulerian basal nodes stand
+        // still: the Lagrangian elements then keep their volume, which is the material's. With
+        // the material's velocity there (the slip velocity), a flow spreading over the surface
+        // (div_s v_t > 0) shrank the elements on it by dt div_s v_t per step, although its
+        // velocity was divergence-free: a slumping block lost 15 % in 0.5 s.
         clock.restart();
         parallel_for(n, [&](index_t eq) {
+            const bool eulerian = basal_slot_[eq] != invalid_index;
             for (int i = 0; i < 3; ++i) {
-                node_load_[eq].v[i] = v_pred_[i][eq];
+                node_load_[eq].v[i] = eulerian ? 0.0 : v_pred_[i][eq];
                 node_load_[eq].pi[i] = projection_[i][eq];
             }
         });

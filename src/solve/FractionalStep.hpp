@@ -20,9 +20,9 @@
 // That 3x3 block couples the components of the node, so the predictor is one node-major
 // system of 3 unknowns per node: the viscous coupling between components stays lagged (as
 // without basal nodes), the slip block is implicit. Elements with a basal node get the
-// convective term K_c (seed 5.28, c = v on basal nodes, 0 elsewhere), lagged with the viscous
-// coupling. The pressure correction at a basal node is tangential (no flux). A basal node whose
-// material has h_slip = 0 is no-slip: its velocity is 0.
+// convective term K_c (seed 5.28, c = v on basal nodes, 0 elsewhere), by nodal integration and
+// lagged with the viscous coupling. The pressure correction at a basal node is tangential (no
+// flux). A basal node whose material has h_slip = 0 is no-slip: its velocity is 0.
 #include <array>
 #include <memory>
 #include <span>
@@ -51,6 +51,7 @@ struct FractionalStepParams {
     real regularisation = 1000;       ///< N of the Bingham and frictional laws, s
     real slip_regularisation = 1000;  ///< N_slip of the basal slip law, s/m
     real penalty = 1e7;               ///< 1/eps of the basal no-flux penalty, Pa s/m
+    bool basal_convection = false;    ///< K_c of seed 5.28 (NumericsSpec::basal_convection)
     /// Predictor with p^n and a solve for the increment, stabilised by the projection term
     /// below. false: the seed's non-incremental form (no pressure in the predictor).
     bool incremental = true;
@@ -126,8 +127,6 @@ private:
         Vec3 grad_p_old;             ///< grad p^n
         Vec3 gradient_diagonal;      ///< the diagonal of grad v^k (convective term)
         real p_old_sum = 0;          ///< sum of p^n over the vertices
-        /// Bit a set: vertex a is a slipping basal node (the convective term of seed 5.28).
-        unsigned basal_mask = 0;
     };
     /// Per equation, what the element passes read of the tet's vertices, side by side.
     struct alignas(64) NodeState {
@@ -160,6 +159,7 @@ private:
         real area = 0; ///< tributary area
         index_t surface = 0;
         Eigen::Matrix3d block = Eigen::Matrix3d::Zero(); ///< K_slip of the iteration
+        Vec3 convection = Vec3::Zero(); ///< (grad v) v of the iterate: K_c v per unit mass
     };
 
     void carry_state_to_new_nodes(const model::ParticleCloud& cloud);

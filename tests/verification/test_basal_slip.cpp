@@ -296,11 +296,13 @@ slip = [{{material = "slurry", h_slip = 0.01, friction_angle = 0}}]
 }
 
 /// A low block of sand on a plane inclined 20 degrees (tilted gravity) with a slip length of
-/// 4 h: with phi_b = 30 degrees the basal friction holds it (the issue: it moves less than h
-/// in 1 s); with phi_b = 10 degrees the same block slides. The sand is strong (phi = 40 with
-/// yield_alpha = sqrt(3), Mohr-Coulomb in simple shear) and the block low (aspect 5:1), so that
-/// its own slumping stays a fraction of h.
-real block_travel(const std::string& name, real phi_b) {
+/// 4 h. Its free faces slump to the sand's angle whatever the base does, so the creep is
+/// measured against the same block on a no-slip base (h_slip = 0): with phi_b = 30 degrees
+/// the basal friction holds it, and its centroid stays within h of the no-slip block's over
+/// 1 s (the issue's bound); with phi_b = 10 degrees the same block slides away (more than 5 h).
+/// The sand is strong (phi = 40 with yield_alpha = sqrt(3), Mohr-Coulomb in simple shear) and
+/// the block low (aspect 5:1), so that the slumping stays small.
+Vec3 block_centroid_after(const std::string& name, real h_slip, real phi_b) {
     const real h = 0.01, theta = 20 * std::numbers::pi / 180;
     const std::string text =
         fmt::format(R"(
@@ -330,23 +332,25 @@ box = [[0.1, 0.05, 0.0], [0.3, 0.25, 0.04]]
 [[basal]]
 plane = {{point = [0, 0, 0], normal = [0, 0, 1]}}
 extent = [[0, 0], [0.8, 0.3]]
-slip = [{{material = "sand", h_slip = 0.04, friction_angle = {4}}}]
+slip = [{{material = "sand", h_slip = {4}, friction_angle = {5}}}]
 )",
-                    9.81 * std::sin(theta), -9.81 * std::cos(theta), name, h, phi_b);
+                    9.81 * std::sin(theta), -9.81 * std::cos(theta), name, h, h_slip, phi_b);
     auto run = run_case(write_case(name, text), name);
-    const Vec3 travel = centroid(run.cloud()) - centroid(run.initial);
-    std::printf("%s: phi_b = %.0f deg on 20 deg, centroid moved %.4f m along the slope in 1 s "
-                "(h = %.3f m), volume %+.2f %%\n",
-                name.c_str(), phi_b, travel.x(), h, 100 * run.volume_change());
-    return travel.x();
+    const Vec3 c = centroid(run.cloud());
+    std::printf("%s: h_slip = %.2f m, phi_b = %.0f deg on 20 deg: centroid at x = %.4f m after "
+                "1 s (from %.4f), volume %+.2f %%\n",
+                name.c_str(), h_slip, phi_b, c.x(), centroid(run.initial).x(),
+                100 * run.volume_change());
+    return c;
 }
 
-// Disabled: the block slumps at its free faces as it should, but the run goes unstable after
-// about 0.3 s with phi_b = 30 (Picard changes of 0.3-0.5 on single steps, then a blow-up near
-// the spreading rim on the basal plane; docs/basal-slip.md).
-TEST(BasalFriction, DISABLED_HoldsAMassWhereTheSlopeIsBelowTheBasalFrictionAngle) {
-    EXPECT_LT(std::abs(block_travel("friction_holds", 30)), 0.01);
-    EXPECT_GT(block_travel("friction_slides", 10), 0.05);
+TEST(BasalFriction, HoldsAMassWhereTheSlopeIsBelowTheBasalFrictionAngle) {
+    const real h = 0.01;
+    const Vec3 stuck = block_centroid_after("friction_noslip", 0.0, 30);
+    const Vec3 holds = block_centroid_after("friction_holds", 0.04, 30);
+    const Vec3 slides = block_centroid_after("friction_slides", 0.04, 10);
+    EXPECT_LT(std::abs(holds.x() - stuck.x()), h);
+    EXPECT_GT(slides.x() - stuck.x(), 5 * h);
 }
 
 } // namespace
