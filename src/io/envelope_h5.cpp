@@ -1,0 +1,639 @@
+#include "io/envelope_h5.hpp"
+
+#include <algorithm>
+#include <cstddef>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <span>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+#include <hdf5.h>
+
+#include "core/error.hpp"
+#include "core/exit_codes.hpp"
+
+namespace frana::io {
+
+namespace fs = std::filesystem;
+
+static_assert(sizeof(Vec3) == 3 * sizeof(real), "Vec3 arrays are written as n x 3 doubles");
+
+namespace {
+
+constexpr const char* format_name = "frana-envelope";
+constexpr const char* expected_file = "an envelope file written by frana run (OUT/envelope.h5)";
+/// Rows per chunk above which arrays are chunked and compressed (as io/state_h5 does).
+constexpr hsize_t chunk_rows = 32768;
+
+// --- HDF5 plumbing ------------------------------------------------------------------------------
+
+/// One HDF5 identifier, closed by its H5?close when it goes out of scope.
+class Id {
+public:
+    using Closer = herr_t (*)(hid_t);
+    Id(hid_t id, Closer closer) : id_(id), close_(closer) {}
+    Id(const Id&) = delete;
+    Id& operator=(const Id&) = delete;
+    Id(Id&& other) noexcept
+        : id_(std::exchange(other.id_, H5I_INVALID_HID)), close_(other.close_) {}
+    Id& operator=(Id&&) = delete;
+    ~Id() { close(); }
+    [[nodiscard]] hid_t get() const { return id_; }
+    herr_t close() {
+        const herr_t status = id_ >= 0 ? close_(id_) : 0;
+        id_ = H5I_INVALID_HID;
+        return status;
+    }
+
+private:
+    hid_t id_;
+    Closer close_;
+};
+
+/// Keeps HDF5 from printing its error stack while alive: errors are reported as exceptions.
+class Quiet {
+public:
+    Quiet() {
+        H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    }
+    Quiet(const Quiet&) = delete;
+    Quiet& operator=(const Quiet&) = delete;
+    ~Quiet() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+
+private:
+    H5E_auto2_t func_ = nullptr;
+    void* data_ = nullptr;
+};
+
+/// The innermost message of HDF5's error stack; clears the stack.
+std::string hdf5_reason() {
+    std::string reason;
+    const auto innermost = [](unsigned n, const H5E_error2_t* error, void* out) -> herr_t {
+        if (n == 0 && error->desc != nullptr) *static_cast<std::string*>(out) = error->desc;
+        return 0;
+    };
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &reason);
+    H5Eclear2(H5E_DEFAULT);
+    return reason.empty() ? std::string("HDF5 error") : reason;
+}
+
+/// See io/state_h5.cpp: after a failed read of a corrupt file HDF5 1.10 would list the objects
+/// it could not close at exit, after our one-line error. Every identifier here is closed.
+void skip_hdf5_exit_cleanup() {
+    static const bool done = [] {
+        H5dont_atexit();
+        return true;
+    }();
+    static_cast<void>(done);
+}
+
+template <typename T>
+struct H5Type;
+template <>
+struct H5Type<double> {
+    static hid_t memory() { return H5T_NATIVE_DOUBLE; }
+    static hid_t file() { return H5T_IEEE_F64LE; }
+    static constexpr H5T_class_t type_class = H5T_FLOAT;
+};
+template <>
+struct H5Type<std::int32_t> {
+    static hid_t memory() { return H5T_NATIVE_INT32; }
+    static hid_t file() { return H5T_STD_I32LE; }
+    static constexpr H5T_class_t type_class = H5T_INTEGER;
+};
+template <>
+struct H5Type<std::int64_t> {
+    static hid_t memory() { return H5T_NATIVE_INT64; }
+    static hid_t file() { return H5T_STD_I64LE; }
+    static constexpr H5T_class_t type_class = H5T_INTEGER;
+};
+template <>
+struct H5Type<std::uint8_t> {
+    static hid_t memory() { return H5T_NATIVE_UINT8; }
+    static hid_t file() { return H5T_STD_U8LE; }
+    static constexpr H5T_class_t type_class = H5T_INTEGER;
+};
+
+/// File access: HDF5's advisory lock where the file system has one, no failure where not.
+hid_t file_access() {
+    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+#if H5_VERSION_GE(1, 10, 7) && !(H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 12 && H5_VERS_RELEASE == 0)
+    if (fapl >= 0 && H5Pset_file_locking(fapl, true, true) < 0) {
+        H5Pclose(fapl);
+        return H5I_INVALID_HID;
+    }
+#endif
+    return fapl;
+}
+
+std::span<const real> flat(const std::vector<Vec3>& v) {
+    return v.empty() ? std::span<const real>{}
+                     : std::span<const real>(v.front().data(), 3 * v.size());
+}
+std::span<real> flat(std::vector<Vec3>& v) {
+    return v.empty() ? std::span<real>{} : std::span<real>(v.front().data(), 3 * v.size());
+}
+
+/// Why the arrays of `d` do not fit together; empty if they do.
+std::string inconsistency(const EnvelopeData& d) {
+    const std::size_t n = d.position.size();
+    const std::size_t k = d.materials.size();
+    const auto check = [&](const char* name, std::size_t size, std::size_t expected,
+                           const char* per) -> std::string {
+        if (size == expected) return {};
+        return fmt::format("{} has {} values for {} basal nodes and {} materials (expected {}, {})",
+                           name, size, n, k, expected, per);
+    };
+    std::string p;
+    const auto first = [&p](std::string s) {
+        if (p.empty()) p = std::move(s);
+    };
+    first(check("water", d.water.size(), k, "one per material"));
+    first(check("normal", d.normal.size(), n, "one per node"));
+    first(check("area", d.area.size(), n, "one per node"));
+    first(check("surface", d.surface.size(), n, "one per node"));
+    first(check("initial_water_elevation", d.initial_water_elevation.size(), n, "one per node"));
+    first(check("max_flow_height", d.max_flow_height.size(), n * k, "nodes x materials"));
+    first(check("flow_height", d.flow_height.size(), n * k, "nodes x materials"));
+    first(check("max_surface_elevation", d.max_surface_elevation.size(), n, "one per node"));
+    first(check("max_speed", d.max_speed.size(), n, "one per node"));
+    first(check("arrival_time", d.arrival_time.size(), n * k, "nodes x materials"));
+    first(check("wetted", d.wetted.size(), n, "one per node"));
+    if (d.grid) {
+        const EnvelopeGrid& g = *d.grid;
+        first(check("grid ij", g.ij.size(), n, "one per node"));
+        if (p.empty() && (g.nx < 0 || g.ny < 0))
+            p = fmt::format("grid is {} x {} nodes (expected non-negative sizes)", g.nx, g.ny);
+        for (std::size_t b = 0; p.empty() && b < g.ij.size(); ++b)
+            if (g.ij[b][0] < 0 || g.ij[b][0] >= g.nx || g.ij[b][1] < 0 || g.ij[b][1] >= g.ny)
+                p = fmt::format("grid ij of basal node {} is ({}, {}), outside the {} x {} grid", b,
+                                g.ij[b][0], g.ij[b][1], g.nx, g.ny);
+    }
+    return p;
+}
+
+/// The shape of a per-node array: a list (1-D, n) or a table (2-D, n x columns).
+struct Shape {
+    bool table = false;
+    hsize_t columns = 1;
+};
+constexpr Shape list{false, 1};
+constexpr Shape table(hsize_t columns) {
+    return {true, columns};
+}
+
+// --- writing ------------------------------------------------------------------------------------
+
+class Writer {
+public:
+    explicit Writer(std::string file) : file_(std::move(file)) {}
+
+    [[noreturn]] void fail(const std::string& object) const {
+        throw OutputFailure(fmt::format("{}: cannot write {} ({})", file_, object, hdf5_reason()));
+    }
+    void check(herr_t status, const std::string& object) const {
+        if (status < 0) fail(object);
+    }
+    [[nodiscard]] Id make(hid_t id, Id::Closer close, const std::string& object) const {
+        if (id < 0) fail(object);
+        return {id, close};
+    }
+
+    [[nodiscard]] Id string_type(std::size_t size, const std::string& object) const {
+        Id type = make(H5Tcopy(H5T_C_S1), H5Tclose, object);
+        check(H5Tset_size(type.get(), std::max<std::size_t>(size, 1)), object);
+        check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), object);
+        check(H5Tset_cset(type.get(), H5T_CSET_UTF8), object);
+        return type;
+    }
+
+    void attribute(hid_t loc, const std::string& object, const char* name, hid_t file_type,
+                   hid_t memory_type, const void* value, hsize_t count = 1) const {
+        const std::string what = object + " attribute " + name;
+        const Id space =
+            make(count == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &count, nullptr),
+                 H5Sclose, what);
+        Id attr = make(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                       H5Aclose, what);
+        check(H5Awrite(attr.get(), memory_type, value), what);
+        check(attr.close(), what);
+    }
+    void attribute(hid_t loc, const std::string& object, const char* name,
+                   const std::string& value) const {
+        const Id type = string_type(value.size(), object + " attribute " + name);
+        std::string padded = value;
+        padded.resize(std::max<std::size_t>(value.size(), 1), '\0');
+        attribute(loc, object, name, type.get(), type.get(), padded.data());
+    }
+    template <typename T>
+    void attribute(hid_t loc, const std::string& object, const char* name, const T& value) const {
+        attribute(loc, object, name, H5Type<T>::file(), H5Type<T>::memory(), &value);
+    }
+
+    /// Dataset `path` (named `name` in `group`) of rows x columns values (Shape::list: 1-D).
+    template <typename T>
+    void array(hid_t group, const std::string& path, const char* name, std::span<const T> values,
+               Shape shape, hsize_t rows) const {
+        const int rank = shape.table ? 2 : 1;
+        const hsize_t columns = shape.columns;
+        const std::array<hsize_t, 2> dims{rows, columns};
+        const Id space = make(H5Screate_simple(rank, dims.data(), nullptr), H5Sclose, path);
+        const Id dcpl = make(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, path);
+        if (rows > chunk_rows && (!shape.table || columns > 0)) {
+            const std::array<hsize_t, 2> chunk{chunk_rows, columns};
+            check(H5Pset_chunk(dcpl.get(), rank, chunk.data()), path);
+            if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+                check(H5Pset_shuffle(dcpl.get()), path);
+                check(H5Pset_deflate(dcpl.get(), 1), path);
+            }
+        }
+        Id dataset = make(H5Dcreate2(group, name, H5Type<T>::file(), space.get(), H5P_DEFAULT,
+                                     dcpl.get(), H5P_DEFAULT),
+                          H5Dclose, path);
+        if (!values.empty())
+            check(H5Dwrite(dataset.get(), H5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                           values.data()),
+                  path);
+        check(dataset.close(), path);
+    }
+
+    void strings(hid_t loc, const std::string& path, const char* name,
+                 const std::vector<std::string>& values) const {
+        std::size_t size = 1;
+        for (const std::string& s : values) size = std::max(size, s.size());
+        std::string packed(size * values.size(), '\0');
+        for (std::size_t i = 0; i < values.size(); ++i)
+            std::copy(values[i].begin(), values[i].end(),
+                      packed.begin() + static_cast<std::ptrdiff_t>(i * size));
+        const hsize_t count = values.size();
+        const Id type = string_type(size, path);
+        const Id space = make(H5Screate_simple(1, &count, nullptr), H5Sclose, path);
+        Id dataset = make(
+            H5Dcreate2(loc, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+            H5Dclose, path);
+        if (count > 0)
+            check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()),
+                  path);
+        check(dataset.close(), path);
+    }
+
+    [[nodiscard]] Id group(hid_t loc, const char* name, const std::string& path) const {
+        return make(H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, path);
+    }
+
+private:
+    std::string file_;
+};
+
+// --- reading ------------------------------------------------------------------------------------
+
+H5T_conv_ret_t refuse_out_of_range(H5T_conv_except_t, hid_t, hid_t, void*, void*, void*) {
+    return H5T_CONV_ABORT;
+}
+
+class Reader {
+public:
+    explicit Reader(std::string file) : file_(std::move(file)) {}
+
+    [[noreturn]] void fail(const std::string& object, const std::string& problem,
+                           const std::string& valid = {}) const {
+        throw_input_error(file_, object, problem, valid);
+    }
+    [[noreturn]] void fail_hdf5(const std::string& object) const {
+        fail(object, fmt::format("cannot read ({})", hdf5_reason()));
+    }
+    void check(herr_t status, const std::string& object) const {
+        if (status < 0) fail_hdf5(object);
+    }
+    [[nodiscard]] Id make(hid_t id, Id::Closer close, const std::string& object) const {
+        if (id < 0) fail_hdf5(object);
+        return {id, close};
+    }
+
+    [[nodiscard]] bool has_link(hid_t loc, const char* name, const std::string& object) const {
+        const htri_t exists = H5Lexists(loc, name, H5P_DEFAULT);
+        if (exists < 0) fail_hdf5(object);
+        return exists > 0;
+    }
+    [[nodiscard]] bool has_attribute(hid_t loc, const char* name, const std::string& obj) const {
+        const htri_t exists = H5Aexists(loc, name);
+        if (exists < 0) fail_hdf5(obj);
+        return exists > 0;
+    }
+    [[nodiscard]] Id group(hid_t loc, const char* name, const std::string& path) const {
+        if (!has_link(loc, name, path)) fail(path, "missing group");
+        return make(H5Gopen2(loc, name, H5P_DEFAULT), H5Gclose, path);
+    }
+    [[nodiscard]] Id dataset(hid_t loc, const char* name, const std::string& path) const {
+        if (!has_link(loc, name, path)) fail(path, "missing dataset");
+        return make(H5Dopen2(loc, name, H5P_DEFAULT), H5Dclose, path);
+    }
+    [[nodiscard]] Id attribute(hid_t loc, const std::string& object, const char* name) const {
+        if (!has_attribute(loc, name, object + " attribute " + name))
+            fail(object, fmt::format("missing attribute {}", name));
+        return make(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose, object + " attribute " + name);
+    }
+
+    [[nodiscard]] std::vector<hsize_t> shape(hid_t space_id, const std::string& object) const {
+        const Id space(space_id, H5Sclose);
+        if (space.get() < 0) fail_hdf5(object);
+        const int rank = H5Sget_simple_extent_ndims(space.get());
+        if (rank < 0) fail_hdf5(object);
+        if (rank > 2) fail(object, fmt::format("has {} dimensions", rank), "1 or 2");
+        std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+        if (rank > 0 && H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0)
+            fail_hdf5(object);
+        return dims;
+    }
+
+    void check_class(hid_t type_id, H5T_class_t expected, const std::string& object) const {
+        const Id type(type_id, H5Tclose);
+        if (type.get() < 0) fail_hdf5(object);
+        if (H5Tget_class(type.get()) != expected)
+            fail(object, "has the wrong type",
+                 expected == H5T_FLOAT ? "floating-point numbers" : "integers");
+    }
+
+    /// Reads dataset `path` (`name` in `group`), which must have `rows` rows of `shape`.
+    template <typename T>
+    std::vector<T> array(hid_t group, const std::string& path, const char* name, hsize_t rows,
+                         Shape expected, const std::string& why) const {
+        const Id d = dataset(group, name, path);
+        const std::vector<hsize_t> dims = shape(H5Dget_space(d.get()), path);
+        const bool ok = expected.table
+                            ? dims.size() == 2 && dims[0] == rows && dims[1] == expected.columns
+                            : dims.size() == 1 && dims[0] == rows;
+        if (!ok) {
+            std::string actual = dims.empty() ? "a scalar" : std::to_string(dims[0]);
+            if (dims.size() == 2) actual += fmt::format(" x {}", dims[1]);
+            fail(path, fmt::format("has shape {}, inconsistent with {}", actual, why),
+                 expected.table ? fmt::format("{} x {}", rows, expected.columns)
+                                : std::to_string(rows));
+        }
+        return read<T>(d.get(), rows * expected.columns, path);
+    }
+
+    template <typename T>
+    std::vector<T> read(hid_t dataset, hsize_t count, const std::string& path) const {
+        check_class(H5Dget_type(dataset), H5Type<T>::type_class, path);
+        std::vector<T> out(count);
+        if (count == 0) return out;
+        const Id dxpl = make(H5Pcreate(H5P_DATASET_XFER), H5Pclose, path);
+        check(H5Pset_type_conv_cb(dxpl.get(), refuse_out_of_range, nullptr), path);
+        check(H5Dread(dataset, H5Type<T>::memory(), H5S_ALL, H5S_ALL, dxpl.get(), out.data()),
+              path);
+        return out;
+    }
+
+    template <typename T>
+    void attribute(hid_t loc, const std::string& object, const char* name, std::span<T> out) const {
+        const Id attr = attribute(loc, object, name);
+        const std::string what = object + " attribute " + name;
+        check_class(H5Aget_type(attr.get()), H5Type<T>::type_class, what);
+        const std::vector<hsize_t> dims = shape(H5Aget_space(attr.get()), what);
+        const hsize_t count = dims.empty() ? 1 : dims[0];
+        if (dims.size() > 1 || count != out.size())
+            fail(object, fmt::format("attribute {} has the wrong size", name),
+                 fmt::format("{} value{}", out.size(), out.size() == 1 ? "" : "s"));
+        check(H5Aread(attr.get(), H5Type<T>::memory(), out.data()), what);
+    }
+    template <typename T>
+    [[nodiscard]] T scalar(hid_t loc, const std::string& object, const char* name) const {
+        T value{};
+        attribute(loc, object, name, std::span<T>(&value, 1));
+        return value;
+    }
+
+    [[nodiscard]] std::string string(hid_t loc, const std::string& object, const char* name) const {
+        const Id attr = attribute(loc, object, name);
+        const std::string what = object + " attribute " + name;
+        const std::vector<hsize_t> dims = shape(H5Aget_space(attr.get()), what);
+        if (!(dims.empty() || (dims.size() == 1 && dims[0] == 1)))
+            fail(object, fmt::format("attribute {} is not a single string", name));
+        const Id type = make(H5Aget_type(attr.get()), H5Tclose, what);
+        return strings(type.get(), 1, what,
+                       [&](hid_t memory, void* buf) { return H5Aread(attr.get(), memory, buf); })
+            .front();
+    }
+
+    [[nodiscard]] std::vector<std::string> strings(hid_t dataset, const std::string& path) const {
+        const std::vector<hsize_t> dims = shape(H5Dget_space(dataset), path);
+        if (dims.size() != 1) fail(path, "is not a list of strings");
+        const Id type = make(H5Dget_type(dataset), H5Tclose, path);
+        return strings(type.get(), dims[0], path, [&](hid_t memory, void* buf) {
+            return H5Dread(dataset, memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+        });
+    }
+
+private:
+    using RawRead = std::function<herr_t(hid_t memory_type, void* buffer)>;
+
+    /// Decodes `count` stored strings, fixed- or variable-length.
+    std::vector<std::string> strings(hid_t type, hsize_t count, const std::string& object,
+                                     const RawRead& raw) const {
+        if (H5Tget_class(type) != H5T_STRING) fail(object, "has the wrong type", "strings");
+        std::vector<std::string> out(count);
+        if (count == 0) return out;
+        const htri_t variable = H5Tis_variable_str(type);
+        if (variable < 0) fail_hdf5(object);
+        if (variable > 0) {
+            const Id memory = make(H5Tcopy(H5T_C_S1), H5Tclose, object);
+            check(H5Tset_size(memory.get(), H5T_VARIABLE), object);
+            std::vector<char*> pointers(count, nullptr);
+            check(raw(memory.get(), pointers.data()), object);
+            for (std::size_t i = 0; i < count; ++i) {
+                if (pointers[i] != nullptr) out[i] = pointers[i];
+                H5free_memory(pointers[i]);
+            }
+            return out;
+        }
+        const std::size_t size = H5Tget_size(type);
+        if (size == 0) fail_hdf5(object);
+        const H5T_str_t pad = H5Tget_strpad(type);
+        std::string packed(size * count, '\0');
+        check(raw(type, packed.data()), object);
+        for (std::size_t i = 0; i < count; ++i) {
+            std::string s = packed.substr(i * size, size);
+            if (pad == H5T_STR_NULLTERM) s.resize(std::min(s.find('\0'), s.size()));
+            const char fill = pad == H5T_STR_SPACEPAD ? ' ' : '\0';
+            if (pad != H5T_STR_NULLTERM) s.erase(s.find_last_not_of(fill) + 1);
+            out[i] = std::move(s);
+        }
+        return out;
+    }
+
+    std::string file_;
+};
+
+} // namespace
+
+void write_envelope(const fs::path& file, const EnvelopeData& data) {
+    if (const std::string problem = inconsistency(data); !problem.empty())
+        throw_input_error(file.string(), "envelope", problem);
+    skip_hdf5_exit_cleanup();
+    const Quiet quiet;
+    const Writer w(file.string());
+    // The 1.8 format: readable by every HDF5 since 1.8, and attributes larger than 64 KiB (a
+    // long CRS WKT) are stored, which the earliest format refuses.
+    const Id fapl = w.make(file_access(), H5Pclose, "the file");
+    w.check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "the file");
+    Id h5 = w.make(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
+                   "the file");
+    const auto n = static_cast<hsize_t>(data.position.size());
+    const auto k = static_cast<hsize_t>(data.materials.size());
+    {
+        const Id root = w.make(H5Gopen2(h5.get(), "/", H5P_DEFAULT), H5Gclose, "/");
+        const hid_t r = root.get();
+        w.attribute(r, "/", "format", std::string(format_name));
+        w.attribute(r, "/", "format_version", envelope_format_version);
+        w.attribute(r, "/", "case_name", data.case_name);
+        w.attribute(r, "/", "frana_version", data.frana_version);
+        w.attribute(r, "/", "crs_wkt", data.crs_wkt);
+        w.attribute(r, "/", "origin", H5Type<double>::file(), H5Type<double>::memory(),
+                    data.origin.data(), 3);
+        w.attribute(r, "/", "time", data.time);
+        w.attribute(r, "/", "spacing", data.spacing);
+        w.attribute(r, "/", "still_water_level", data.still_water_level);
+        w.attribute(r, "/", "arrival_threshold", data.arrival_threshold);
+        w.strings(r, "/materials", "materials", data.materials);
+        w.array(r, "/water", "water", std::span<const std::uint8_t>(data.water), list, k);
+
+        if (data.grid) {
+            const EnvelopeGrid& g = *data.grid;
+            Id group = w.group(r, "grid", "/grid");
+            w.attribute(group.get(), "/grid", "nx", g.nx);
+            w.attribute(group.get(), "/grid", "ny", g.ny);
+            w.attribute(group.get(), "/grid", "x0", g.x0);
+            w.attribute(group.get(), "/grid", "y0", g.y0);
+            w.attribute(group.get(), "/grid", "spacing", g.spacing);
+            std::vector<std::int64_t> ij;
+            ij.reserve(2 * g.ij.size());
+            for (const auto& p : g.ij) ij.insert(ij.end(), {p[0], p[1]});
+            w.array(group.get(), "/grid/ij", "ij", std::span<const std::int64_t>(ij), table(2), n);
+            w.check(group.close(), "/grid");
+        }
+
+        Id basal = w.group(r, "basal", "/basal");
+        const hid_t b = basal.get();
+        const auto doubles = [&](const char* name, const std::vector<real>& v, Shape shape) {
+            w.array(b, std::string("/basal/") + name, name, std::span<const real>(v), shape, n);
+        };
+        w.array(b, "/basal/position", "position", flat(data.position), table(3), n);
+        w.array(b, "/basal/normal", "normal", flat(data.normal), table(3), n);
+        doubles("area", data.area, list);
+        w.array(b, "/basal/surface", "surface", std::span<const std::int32_t>(data.surface), list,
+                n);
+        doubles("initial_water_elevation", data.initial_water_elevation, list);
+        doubles("max_flow_height", data.max_flow_height, table(k));
+        doubles("flow_height", data.flow_height, table(k));
+        doubles("max_surface_elevation", data.max_surface_elevation, list);
+        doubles("max_speed", data.max_speed, list);
+        doubles("arrival_time", data.arrival_time, table(k));
+        w.array(b, "/basal/wetted", "wetted", std::span<const std::uint8_t>(data.wetted), list, n);
+        w.check(basal.close(), "/basal");
+    }
+    w.check(h5.close(), "the file"); // the final flush: a full disk may only show here
+}
+
+EnvelopeData read_envelope(const fs::path& file) {
+    skip_hdf5_exit_cleanup();
+    const Quiet quiet;
+    const Reader r(file.string());
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec))
+        r.fail({}, fs::exists(file, ec) ? "not a regular file" : "no such file", expected_file);
+    const htri_t is_hdf5 = H5Fis_hdf5(file.c_str());
+    if (is_hdf5 < 0) r.fail_hdf5({});
+    if (is_hdf5 == 0) r.fail({}, "not an HDF5 file", expected_file);
+    const Id fapl = r.make(file_access(), H5Pclose, {});
+    const Id h5 = r.make(H5Fopen(file.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose, {});
+    const Id root = r.make(H5Gopen2(h5.get(), "/", H5P_DEFAULT), H5Gclose, "/");
+    const hid_t g = root.get();
+
+    if (!r.has_attribute(g, "format", "/") || r.string(g, "/", "format") != format_name)
+        r.fail({}, "not a frana envelope file (no attribute format = \"frana-envelope\" on /)",
+               expected_file);
+    const auto version = r.scalar<std::int32_t>(g, "/", "format_version");
+    if (version != envelope_format_version)
+        r.fail("format_version", fmt::format("{} is not supported", version),
+               std::to_string(envelope_format_version));
+
+    EnvelopeData d;
+    d.case_name = r.string(g, "/", "case_name");
+    d.frana_version = r.string(g, "/", "frana_version");
+    d.crs_wkt = r.string(g, "/", "crs_wkt");
+    r.attribute(g, "/", "origin", std::span<double>(d.origin));
+    d.time = r.scalar<double>(g, "/", "time");
+    d.spacing = r.scalar<double>(g, "/", "spacing");
+    d.still_water_level = r.scalar<double>(g, "/", "still_water_level");
+    d.arrival_threshold = r.scalar<double>(g, "/", "arrival_threshold");
+    {
+        const Id materials = r.dataset(g, "materials", "/materials");
+        d.materials = r.strings(materials.get(), "/materials");
+    }
+    const auto k = static_cast<hsize_t>(d.materials.size());
+    const std::string per_material = fmt::format("{} materials in /materials", k);
+    d.water = r.array<std::uint8_t>(g, "/water", "water", k, list, per_material);
+
+    const Id basal = r.group(g, "basal", "/basal");
+    const hid_t b = basal.get();
+    hsize_t n = 0;
+    {
+        const Id position = r.dataset(b, "position", "/basal/position");
+        const std::vector<hsize_t> dims = r.shape(H5Dget_space(position.get()), "/basal/position");
+        if (dims.size() != 2 || dims[1] != 3)
+            r.fail("/basal/position", "has the wrong shape", "n x 3");
+        n = dims[0];
+        if (n > static_cast<hsize_t>(std::numeric_limits<index_t>::max()))
+            r.fail("/basal/position", fmt::format("has {} rows", n),
+                   fmt::format("at most {}", std::numeric_limits<index_t>::max()));
+    }
+    const std::string per_node = fmt::format("{} basal nodes in /basal/position", n);
+    const std::string per_both = per_node + " and " + per_material;
+    const auto vectors = [&](const char* name, std::vector<Vec3>& out) {
+        const std::vector<real> v =
+            r.array<real>(b, std::string("/basal/") + name, name, n, table(3), per_node);
+        out.resize(n);
+        if (n > 0) std::memcpy(flat(out).data(), v.data(), v.size() * sizeof(real));
+    };
+    const auto doubles = [&](const char* name, Shape shape) {
+        return r.array<real>(b, std::string("/basal/") + name, name, n, shape,
+                             shape.table ? per_both : per_node);
+    };
+    vectors("position", d.position);
+    vectors("normal", d.normal);
+    d.area = doubles("area", list);
+    d.surface = r.array<std::int32_t>(b, "/basal/surface", "surface", n, list, per_node);
+    d.initial_water_elevation = doubles("initial_water_elevation", list);
+    d.max_flow_height = doubles("max_flow_height", table(k));
+    d.flow_height = doubles("flow_height", table(k));
+    d.max_surface_elevation = doubles("max_surface_elevation", list);
+    d.max_speed = doubles("max_speed", list);
+    d.arrival_time = doubles("arrival_time", table(k));
+    d.wetted = r.array<std::uint8_t>(b, "/basal/wetted", "wetted", n, list, per_node);
+
+    if (r.has_link(g, "grid", "/grid")) {
+        const Id grid = r.group(g, "grid", "/grid");
+        EnvelopeGrid eg;
+        eg.nx = r.scalar<std::int64_t>(grid.get(), "/grid", "nx");
+        eg.ny = r.scalar<std::int64_t>(grid.get(), "/grid", "ny");
+        eg.x0 = r.scalar<double>(grid.get(), "/grid", "x0");
+        eg.y0 = r.scalar<double>(grid.get(), "/grid", "y0");
+        eg.spacing = r.scalar<double>(grid.get(), "/grid", "spacing");
+        const std::vector<std::int64_t> ij =
+            r.array<std::int64_t>(grid.get(), "/grid/ij", "ij", n, table(2), per_node);
+        eg.ij.resize(n);
+        for (std::size_t i = 0; i < n; ++i) eg.ij[i] = {ij[2 * i], ij[2 * i + 1]};
+        d.grid = std::move(eg);
+    }
+    if (const std::string problem = inconsistency(d); !problem.empty()) r.fail({}, problem);
+    return d;
+}
+
+} // namespace frana::io
