@@ -391,8 +391,8 @@ void forbid(const Table& t, std::string_view k, std::string_view model, std::str
 
 model::Material read_material(const Table& t) {
     using model::Rheology;
-    t.allow_only(
-        {"name", "model", "density", "viscosity", "yield_stress", "friction_angle", "yield_alpha"});
+    t.allow_only({"name", "model", "density", "viscosity", "yield_stress", "friction_angle",
+                  "yield_alpha", "water"});
     model::Material m;
     m.name = t.required_name("name");
     const std::string model = t.required_choice("model", {"newtonian", "bingham", "frictional"});
@@ -413,6 +413,7 @@ model::Material read_material(const Table& t) {
                                              {.lo = 0, .hi = 90, .lo_open = true, .hi_open = true});
         t.read("yield_alpha", positive, m.yield_alpha);
     }
+    t.read("water", m.water);
     return m;
 }
 
@@ -565,27 +566,54 @@ void forbid_for_kind(const Table& t, std::string_view k, model::ProbeKind kind,
            fmt::format("{} only with kind = {}", k, kinds));
 }
 
+/// A runup probe: a water material, the segment `line` and the `width` of the strip around it;
+/// the heights it reads are those of basal nodes, so the case needs a sliding surface.
+void read_runup(const Table& t, const model::CaseSpec& spec, model::ProbeSpec& p) {
+    if (spec.basal.empty())
+        t.fail("kind", "a runup probe reads the wetted basal nodes, but the case has no [[basal]]",
+               "a [[basal]] sliding surface (or surface = \"gis\")");
+    if (!spec.materials[p.material].water)
+        t.fail("material",
+               fmt::format("material \"{}\" is not water", spec.materials[p.material].name),
+               "a material with water = true (or the material of a [[gis.reservoir]])");
+    const std::string valid = "[[x0, y0], [x1, y1]]: the two ends of a horizontal segment";
+    const toml::node& n = t.required("line", valid);
+    const auto* a = n.as_array();
+    if (a == nullptr) t.reader().wrong_type(n, t.key("line"), valid);
+    if (a->size() != 2)
+        t.fail("line", fmt::format("has {} point{}", a->size(), a->size() == 1 ? "" : "s"), valid);
+    for (std::size_t k = 0; k < 2; ++k) {
+        const auto end =
+            t.reader().vector<2>(*a->get(k), fmt::format("{}[{}]", t.key("line"), k + 1), valid);
+        p.line[k] = {end[0], end[1]};
+    }
+    p.width = spec.numerics.spacing;
+    t.read("width", positive, p.width);
+}
+
 model::ProbeSpec read_probe(const Table& t, const model::CaseSpec& spec) {
     using model::ProbeKind;
-    t.allow_only({"name", "kind", "material", "axis", "point", "radius", "wall"});
+    t.allow_only({"name", "kind", "material", "axis", "point", "radius", "wall", "line", "width"});
     model::ProbeSpec p;
     p.name = t.required_name("name");
     if (!usable_as_column(p.name))
         t.fail("name", fmt::format("\"{}\" cannot be a probes.csv column", p.name),
                "a name without commas, quotes or whitespace");
-    const std::string kind =
-        t.required_choice("kind", {"front", "gauge", "force", "volume", "kinetic", "centroid"});
+    const std::string kind = t.required_choice(
+        "kind", {"front", "gauge", "force", "volume", "kinetic", "centroid", "runup"});
     for (ProbeKind k : {ProbeKind::front, ProbeKind::gauge, ProbeKind::force, ProbeKind::volume,
-                        ProbeKind::kinetic, ProbeKind::centroid})
+                        ProbeKind::kinetic, ProbeKind::centroid, ProbeKind::runup})
         if (model::to_string(k) == kind) p.kind = k;
 
     forbid_for_kind(t, "material", p.kind,
                     {ProbeKind::front, ProbeKind::gauge, ProbeKind::volume, ProbeKind::kinetic,
-                     ProbeKind::centroid});
+                     ProbeKind::centroid, ProbeKind::runup});
     forbid_for_kind(t, "axis", p.kind, {ProbeKind::front});
     forbid_for_kind(t, "point", p.kind, {ProbeKind::gauge});
     forbid_for_kind(t, "radius", p.kind, {ProbeKind::gauge});
     forbid_for_kind(t, "wall", p.kind, {ProbeKind::force});
+    forbid_for_kind(t, "line", p.kind, {ProbeKind::runup});
+    forbid_for_kind(t, "width", p.kind, {ProbeKind::runup});
 
     if (model::needs_material(p.kind)) {
         const std::string valid = "one of the declared materials: " + spec.materials.names();
@@ -608,6 +636,7 @@ model::ProbeSpec read_probe(const Table& t, const model::CaseSpec& spec) {
         p.radius = 2 * spec.numerics.spacing;
         t.read("radius", positive, p.radius);
     }
+    if (p.kind == ProbeKind::runup) read_runup(t, spec, p);
     if (p.kind == ProbeKind::force) {
         const toml::node& n = t.required("wall", "the 1-based index of a [[wall]]");
         const auto walls = static_cast<std::int64_t>(spec.walls.size());
@@ -1104,6 +1133,26 @@ void reject_primitives_with_gis(const Table& top) {
                      k == "block" ? "[[gis.release]] or [[gis.reservoir]]" : "[[gis.wall]]");
 }
 
+/// The material a [[gis.reservoir]] fills is water, with or without `water = true`; an
+/// explicit `water = false` on it contradicts the reservoir.
+void mark_reservoir_water(const Table& top, const model::GisSpec& gis,
+                          model::MaterialTable& materials) {
+    const std::vector<Table> entries = top.entries("material");
+    const std::vector<Table> reservoirs = top.sub("gis").entries("reservoir");
+    for (std::size_t r = 0; r < gis.reservoirs.size(); ++r) {
+        const index_t m = gis.reservoirs[r].material;
+        const Table& material = entries[static_cast<std::size_t>(m)];
+        if (material.has("water") && !materials[m].water)
+            reservoirs[r].fail("material",
+                               fmt::format("material \"{}\" fills a reservoir, but {} is false",
+                                           materials[m].name, material.key("water")),
+                               fmt::format("water = true (or no water key) on {}, or another "
+                                           "material for the reservoir",
+                                           material.path()));
+        materials.set_water(m, true);
+    }
+}
+
 model::CaseSpec read_case(const Reader& reader, const toml::table& root,
                           const std::filesystem::path& file, std::string_view resolution) {
     const Table top(reader, root, "");
@@ -1131,9 +1180,11 @@ model::CaseSpec read_case(const Reader& reader, const toml::table& root,
     spec.resolutions = res.list;
     top.read("gravity", spec.gravity);
     spec.materials = read_materials(top);
-    if (top.has("gis"))
+    if (top.has("gis")) {
         spec.gis =
             read_gis(top.sub("gis"), spec.materials, file.parent_path(), spec.numerics.spacing);
+        mark_reservoir_water(top, *spec.gis, spec.materials);
+    }
     for (const Table& t : top.entries("basal"))
         spec.basal.push_back(read_basal(t, spec, spec.basal.size() + 1, file.parent_path()));
     for (const Table& t : top.entries("block"))

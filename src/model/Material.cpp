@@ -29,6 +29,12 @@ index_t MaterialTable::find(std::string_view name) const {
     return invalid_index;
 }
 
+bool MaterialTable::has_water() const {
+    for (const auto& m : materials_)
+        if (m.water) return true;
+    return false;
+}
+
 std::string MaterialTable::names() const {
     std::string out;
     for (const auto& m : materials_) out += (out.empty() ? "" : ", ") + m.name;

@@ -21,6 +21,9 @@ struct Material {
     real yield_stress = 0;   ///< Pa (bingham)
     real friction_angle = 0; ///< degrees (frictional)
     real yield_alpha = 1;    ///< frictional: multiplier of p tan(phi) (seed default 1)
+    /// Counts as water for the envelopes (wetted area, water surface, run-up): the case key
+    /// `water`, or a material that a [[gis.reservoir]] fills.
+    bool water = false;
 };
 
 /// The materials of a case; a material's id is its position here.
@@ -30,6 +33,12 @@ public:
     index_t add(Material m);
     [[nodiscard]] index_t size() const { return static_cast<index_t>(materials_.size()); }
     [[nodiscard]] const Material& operator[](index_t id) const { return materials_[id]; }
+    /// Marks a material as water or not (the case reader, for reservoir materials).
+    void set_water(index_t id, bool water) {
+        materials_.at(static_cast<std::size_t>(id)).water = water;
+    }
+    /// True if any material is water.
+    [[nodiscard]] bool has_water() const;
     /// Id of the material with that name, or invalid_index.
     [[nodiscard]] index_t find(std::string_view name) const;
     /// Comma-separated names, for error messages.

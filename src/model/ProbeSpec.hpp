@@ -18,6 +18,7 @@ enum class ProbeKind {
     volume,   ///< mesh volume of a material
     kinetic,  ///< kinetic energy of a material
     centroid, ///< volume-weighted mean position of a material's nodes
+    runup,    ///< highest basal node wetted by a water material near a line
 };
 
 /// The name of a kind as the case file spells it ("front", "gauge", ...).
@@ -35,6 +36,8 @@ enum class ProbeKind {
         return "kinetic";
     case ProbeKind::centroid:
         return "centroid";
+    case ProbeKind::runup:
+        return "runup";
     }
     return "?";
 }
@@ -58,6 +61,9 @@ struct ProbeSpec {
     std::array<real, 2> point{0, 0};  ///< gauge: horizontal position (x, y), m
     real radius = 0;                  ///< gauge: horizontal search radius, m, > 0
     index_t wall = invalid_index;     ///< force: wall id
+    /// runup: the ends (x, y) of the horizontal segment along which run-up is measured, m
+    std::array<std::array<real, 2>, 2> line{{{0, 0}, {0, 0}}};
+    real width = 0; ///< runup: horizontal distance from the segment, m, > 0
 };
 
 /// The probes.csv columns of a probe: its name, or "<name>.x", "<name>.y", "<name>.z" for the

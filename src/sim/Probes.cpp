@@ -76,6 +76,33 @@ Vec3 centroid(const model::ProbeSpec& p, const model::ParticleCloud& cloud) {
     return total > 0 ? Vec3(moment / total) : Vec3::Constant(nan);
 }
 
+/// Squared horizontal distance from (x, y) to the segment a-b.
+real distance2_to_segment(real x, real y, const std::array<std::array<real, 2>, 2>& line) {
+    const real ax = line[0][0], ay = line[0][1];
+    const real dx = line[1][0] - ax, dy = line[1][1] - ay;
+    const real length2 = dx * dx + dy * dy;
+    const real s =
+        length2 > 0 ? std::clamp(((x - ax) * dx + (y - ay) * dy) / length2, 0.0, 1.0) : 0.0;
+    const real ex = x - (ax + s * dx), ey = y - (ay + s * dy);
+    return ex * ex + ey * ey;
+}
+
+real runup(const model::ProbeSpec& p, const Envelope* envelope) {
+    if (envelope == nullptr) return nan;
+    const auto& position = envelope->data().position;
+    const real w2 = p.width * p.width;
+    real top = -inf;
+    bool found = false;
+    for (index_t b = 0; b < envelope->rows(); ++b) {
+        if (!(envelope->flow_height(b, p.material) > 0)) continue;
+        const Vec3& x = position[static_cast<std::size_t>(b)];
+        if (distance2_to_segment(x.x(), x.y(), p.line) > w2) continue;
+        top = std::max(top, x.z());
+        found = true;
+    }
+    return found ? top : nan;
+}
+
 /// A CSV value: the shortest decimal form that reads back to the same double; "nan" for any
 /// NaN (fmt would write "-nan" for a negative one).
 void append(fmt::memory_buffer& out, real value) {
@@ -106,7 +133,8 @@ ProbeSet::ProbeSet(std::vector<model::ProbeSpec> probes, const model::MaterialTa
 std::span<const real> ProbeSet::sample(real time, const model::ParticleCloud& cloud,
                                        const mesh::TetMesh& mesh,
                                        const model::MaterialTable& materials,
-                                       std::span<const Vec3> wall_forces) {
+                                       std::span<const Vec3> wall_forces,
+                                       const Envelope* envelope) {
     using model::ProbeKind;
     if (needs_volumes_) volumes_ = mesh::kept_volume_by_material(mesh, cloud, materials.size());
     std::size_t c = 0;
@@ -123,6 +151,9 @@ std::span<const real> ProbeSet::sample(real time, const model::ParticleCloud& cl
             break;
         case ProbeKind::kinetic:
             row_[c++] = kinetic(p, cloud, materials);
+            break;
+        case ProbeKind::runup:
+            row_[c++] = runup(p, envelope);
             break;
         case ProbeKind::centroid: {
             const Vec3 x = centroid(p, cloud);

@@ -18,6 +18,9 @@
 // - centroid: sum V_i x_i / sum V_i over the material's nodes, m; for a body away from walls
 //             this is the centroid of its mesh volume; NaN when the material has no volume;
 // - force:    the force of the flow on the wall (sim/wall_force.hpp), N.
+// - runup:    the highest z of a basal node within horizontal distance `width` of the segment
+//             `line` whose current flow height of the probe's (water) material is > 0
+//             (sim/Envelope.hpp), m; NaN when there is none.
 #include <iosfwd>
 #include <limits>
 #include <span>
@@ -30,6 +33,7 @@
 #include "model/Material.hpp"
 #include "model/ParticleCloud.hpp"
 #include "model/ProbeSpec.hpp"
+#include "sim/Envelope.hpp"
 
 namespace frana::sim {
 
@@ -73,11 +77,13 @@ public:
     /// Evaluates every probe on the state after a step at `time` and updates the summaries.
     /// `materials` is the table the probes were built with; `wall_forces` is sim::wall_forces() of
     /// the same state (may be empty when needs_wall_forces() is false); throws
-    /// std::invalid_argument if a force probe's wall has no entry there. Returns the row: one value
-    /// per column.
+    /// std::invalid_argument if a force probe's wall has no entry there. `envelope` is updated
+    /// on the same state (runup probes read its flow heights; without one they are NaN).
+    /// Returns the row: one value per column.
     std::span<const real> sample(real time, const model::ParticleCloud& cloud,
                                  const mesh::TetMesh& mesh, const model::MaterialTable& materials,
-                                 std::span<const Vec3> wall_forces);
+                                 std::span<const Vec3> wall_forces,
+                                 const Envelope* envelope = nullptr);
 
     /// Number of samples taken; time and values of the last one.
     [[nodiscard]] index_t samples() const { return samples_; }

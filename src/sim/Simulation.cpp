@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 #include <system_error>
+#include <variant>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -19,9 +20,12 @@
 #include "core/stop_signal.hpp"
 #include "frana/version.hpp"
 #include "io/atomic_file.hpp"
+#include "io/envelope_h5.hpp"
+#include "io/envelope_vtu.hpp"
 #include "io/vtk_output.hpp"
 #include "mesh/add_remove.hpp"
 #include "mesh/boundary.hpp"
+#include "sim/Envelope.hpp"
 #include "sim/Probes.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/growing_csv.hpp"
@@ -117,8 +121,37 @@ nlohmann::ordered_json json_number(real x) {
     return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
 }
 
+/// The envelope's settings from the case: for a [gis] case the still-water level is its
+/// highest reservoir level (in local z) and the rows get their node of the prepared grid.
+EnvelopeOptions envelope_options(const model::CaseSpec& spec, const RunOptions& options) {
+    EnvelopeOptions e;
+    e.case_name = spec.info.name;
+    e.spacing = spec.numerics.spacing;
+    if (options.georeference) {
+        e.origin = options.georeference->origin;
+        e.crs_wkt = options.georeference->crs_wkt;
+    }
+    if (!spec.gis) return e;
+    for (const model::GisReservoir& r : spec.gis->reservoirs)
+        e.still_water_level =
+            std::max(e.still_water_level.value_or(r.level - e.origin[2]), r.level - e.origin[2]);
+    for (const model::SlidingSurface& b : spec.basal)
+        if (const auto* f = std::get_if<model::HeightFieldSurface>(&b.geometry); f && f->field) {
+            e.grid = f->field.get();
+            break;
+        }
+    return e;
+}
+
+/// OUT/envelope.h5 and OUT/envelope.vtu, each written under a temporary name and renamed.
+void write_envelope_files(const fsys::path& out, const Envelope& envelope) {
+    io::write_atomically(out / "envelope.h5",
+                         [&](const fsys::path& tmp) { io::write_envelope(tmp, envelope.data()); });
+    io::write_envelope_vtu(out / "envelope.vtu", envelope.data());
+}
+
 void write_summary(const fsys::path& file, const model::CaseSpec& spec, const RunSummary& s,
-                   const ProbeSet& probes, int threads) {
+                   const ProbeSet& probes, const Envelope& envelope, int threads) {
     nlohmann::ordered_json j;
     j["case"] = spec.info.name;
     j["resolution"] = spec.resolution.empty() ? nullptr : nlohmann::ordered_json(spec.resolution);
@@ -150,6 +183,12 @@ void write_summary(const fsys::path& file, const model::CaseSpec& spec, const Ru
                         {"max", json_number(c.max)},
                         {"final", json_number(c.final)}};
     j["probes"] = pj;
+    if (!envelope.empty()) {
+        const EnvelopeTimings& t = envelope.timings();
+        j["envelope"] = {{"basal_nodes", envelope.rows()},
+                         {"updates", t.updates},
+                         {"us_per_update", t.updates > 0 ? 1e6 * t.seconds / t.updates : 0.0}};
+    }
     j["warnings"] = s.warnings;
     if (!s.failure.empty()) j["failure"] = s.failure;
     if (s.resumed_from) j["resumed_from"] = *s.resumed_from;
@@ -237,6 +276,7 @@ RunSummary Simulation::run() {
     real courant_h = 0;
     real v_limit = 0;
     double wall_before = 0; // wall seconds of the earlier segments of a resumed run
+    std::optional<EnvelopeState> envelope_state;
     std::vector<io::PvdEntry> pvd_entries;
     if (resumed) {
         const RunProgress& p = resumed->progress;
@@ -255,6 +295,7 @@ RunSummary Simulation::run() {
         summary.volume_start = p.volume_start;
         wall_before = p.wall_seconds;
         probes.restore(resumed->probes);
+        envelope_state = std::move(resumed->envelope);
         if (fsys::exists(options_.out / "results.pvd")) {
             pvd_entries = io::read_pvd(options_.out / "results.pvd");
             std::erase_if(pvd_entries, [t](const io::PvdEntry& e) { return e.time > t; });
@@ -263,6 +304,10 @@ RunSummary Simulation::run() {
     } else {
         v_limit = speed_limit(cloud_, spec_);
     }
+    // The envelope's rows are the basal nodes of the cloud the run starts from (the resumed
+    // one keeps their order); a checkpoint with an envelope continues its maxima.
+    Envelope envelope(cloud_, materials, envelope_options(spec_, options_));
+    if (envelope_state && !envelope.empty()) envelope.restore(*envelope_state);
     io::PvdSeries series(options_.out / "results.pvd", std::move(pvd_entries));
     GrowingCsv probes_csv =
         summary.resumed_from
@@ -297,8 +342,10 @@ RunSummary Simulation::run() {
     };
     const auto checkpoint = [&] {
         const Stopwatch c;
+        const std::optional<EnvelopeState> e =
+            envelope.empty() ? std::nullopt : std::optional(envelope.state());
         write_checkpoint(checkpoint_file, spec_, options_.case_hash, cloud_, progress_state(),
-                         probes.state());
+                         probes.state(), e ? &*e : nullptr);
         summary.checkpoint_time = t;
         while (next_checkpoint <= t + 1e-9 * checkpoint_every) next_checkpoint += checkpoint_every;
         summary.timings.output += c.seconds();
@@ -314,11 +361,13 @@ RunSummary Simulation::run() {
         if (probes.needs_wall_forces())
             forces = wall_forces(cloud_, *mesh, materials, static_cast<index_t>(spec_.walls.size()),
                                  spec_.numerics.N);
-        probes.sample(time, cloud_, *mesh, materials, forces);
+        envelope.update(time, cloud_, *mesh);
+        probes.sample(time, cloud_, *mesh, materials, forces, &envelope);
         probes_csv.write_line(probes.row());
         summary.timings.output += c.seconds();
     };
     index_t output_step = -1;
+    std::optional<real> envelope_written; // time of the envelope last written
     const auto output = [&](real time, index_t at_step) {
         Stopwatch c;
         if (spec_.output.vtk) {
@@ -328,6 +377,10 @@ RunSummary Simulation::run() {
             else
                 io::write_vtu(file, cloud_, *mesh, time);
             series.add(time, file);
+        }
+        if (!envelope.empty()) {
+            write_envelope_files(options_.out, envelope);
+            envelope_written = envelope.data().time;
         }
         while (next_output <= time + 1e-9 * spec_.output.every) next_output += spec_.output.every;
         output_step = at_step;
@@ -454,6 +507,8 @@ RunSummary Simulation::run() {
             const index_t isolated = cloud_.count(model::NodeFlag::isolated);
             const auto counts = mesh::add_remove_particles(cloud_, *mesh, solids_, add_remove);
             remesh = counts.added > 0 || counts.removed > 0;
+            // Removal compacts the cloud: the envelope finds its basal nodes again.
+            if (counts.removed > 0) envelope.reindex(cloud_);
 
             std::string row = fmt::format(
                 "{},{:.9g},{:.6g},{},{:.3g},{},{},{},{},{},{},{},{},{},{}", step, t, dt_step,
@@ -483,6 +538,13 @@ RunSummary Simulation::run() {
             summary.timings.tessellation += clock.seconds();
         }
         summary.volume_end = mesh::kept_volume_by_material(*mesh, cloud_, nmat);
+        // The envelope at the end: also of a run that diverged (its steps up to the last good
+        // one), unless the last output wrote it already.
+        if (!envelope.empty() && envelope_written != envelope.data().time) {
+            const Stopwatch c;
+            write_envelope_files(options_.out, envelope);
+            summary.timings.output += c.seconds();
+        }
         probes_csv.close();
         steps_csv.close();
         summary.wall_seconds = wall_before + wall.seconds();
@@ -490,7 +552,8 @@ RunSummary Simulation::run() {
         summary.timings.other = std::max(0.0, summary.wall_seconds - tm.tessellation - tm.assembly -
                                                   tm.solve - tm.output);
         progress(true);
-        write_summary(options_.out / "summary.json", spec_, summary, probes, options_.threads);
+        write_summary(options_.out / "summary.json", spec_, summary, probes, envelope,
+                      options_.threads);
     } catch (const InputError& e) {
         // Everything the run reads was read before the loop: what fails now is a write.
         throw OutputFailure(

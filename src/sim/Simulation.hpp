@@ -12,6 +12,9 @@
 //                                     or was stopped
 //   checkpoint.h5                     the state to resume from (sim/checkpoint.hpp), every
 //                                     output.checkpoint_every seconds and at the end
+//   envelope.h5, envelope.vtu         the envelopes on the basal nodes (sim/Envelope.hpp,
+//                                     io/envelope_h5.hpp), at every output and at the end;
+//                                     only for a case with basal nodes
 //
 // Reliability (docs/reliability.md): every file is written under a temporary name and
 // renamed; a stop request (core/stop_signal.hpp) ends the run after the current step with a

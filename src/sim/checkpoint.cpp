@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -41,17 +42,74 @@ public:
         return it->second;
     }
     [[nodiscard]] real scalar(const std::string& name) const { return get(name, 1).front(); }
+    [[nodiscard]] bool has(const std::string& name) const { return by_name_.contains(name); }
 
 private:
     std::string file_;
     std::map<std::string, std::vector<real>> by_name_;
 };
 
+index_t basal_count(const model::ParticleCloud& cloud) {
+    return cloud.count(model::NodeFlag::basal);
+}
+
+/// The envelope arrays of a checkpoint (checkpoint.hpp) for n basal nodes and k materials.
+void add_envelope(std::vector<io::SolverArray>& arrays, const EnvelopeState& e, std::size_t n,
+                  index_t k) {
+    const std::size_t nk = n * static_cast<std::size_t>(k);
+    const auto check = [&](const char* name, std::size_t size, std::size_t expected) {
+        if (size != expected)
+            throw std::invalid_argument(fmt::format(
+                "checkpoint: envelope {} has {} values for {} basal nodes and {} materials "
+                "(expected {})",
+                name, size, n, k, expected));
+    };
+    check("initial_water_elevation", e.initial_water_elevation.size(), n);
+    check("max_surface_elevation", e.max_surface_elevation.size(), n);
+    check("max_speed", e.max_speed.size(), n);
+    check("wetted", e.wetted.size(), n);
+    check("max_flow_height", e.max_flow_height.size(), nk);
+    check("flow_height", e.flow_height.size(), nk);
+    check("arrival_time", e.arrival_time.size(), nk);
+    arrays.push_back({"envelope.state", 1, {e.started ? 1.0 : 0.0, e.time, e.still_water_level}});
+    arrays.push_back({"envelope.initial_water_elevation", 1, e.initial_water_elevation});
+    arrays.push_back({"envelope.max_surface_elevation", 1, e.max_surface_elevation});
+    arrays.push_back({"envelope.max_speed", 1, e.max_speed});
+    arrays.push_back({"envelope.wetted", 1, std::vector<real>(e.wetted.begin(), e.wetted.end())});
+    arrays.push_back({"envelope.max_flow_height", k, e.max_flow_height});
+    arrays.push_back({"envelope.flow_height", k, e.flow_height});
+    arrays.push_back({"envelope.arrival_time", k, e.arrival_time});
+}
+
+EnvelopeState read_envelope_state(const Arrays& a, const std::string& file, std::size_t n,
+                                  index_t k) {
+    const std::size_t nk = n * static_cast<std::size_t>(k);
+    EnvelopeState e;
+    const auto& s = a.get("envelope.state", 3);
+    e.started = s[0] != 0;
+    e.time = s[1];
+    e.still_water_level = s[2];
+    e.initial_water_elevation = a.get("envelope.initial_water_elevation", n);
+    e.max_surface_elevation = a.get("envelope.max_surface_elevation", n);
+    e.max_speed = a.get("envelope.max_speed", n);
+    for (real w : a.get("envelope.wetted", n)) {
+        if (w != 0 && w != 1)
+            throw_input_error(file, "/solver/envelope.wetted", fmt::format("has the value {}", w),
+                              "0 or 1");
+        e.wetted.push_back(w != 0 ? 1 : 0);
+    }
+    e.max_flow_height = a.get("envelope.max_flow_height", nk);
+    e.flow_height = a.get("envelope.flow_height", nk);
+    e.arrival_time = a.get("envelope.arrival_time", nk);
+    return e;
+}
+
 } // namespace
 
 void write_checkpoint(const fs::path& file, const model::CaseSpec& spec,
                       const std::string& case_hash, const model::ParticleCloud& cloud,
-                      const RunProgress& p, const ProbeState& probes) {
+                      const RunProgress& p, const ProbeState& probes,
+                      const EnvelopeState* envelope) {
     io::StateHeader header;
     header.case_name = spec.info.name;
     header.case_hash = case_hash;
@@ -61,7 +119,7 @@ void write_checkpoint(const fs::path& file, const model::CaseSpec& spec,
     header.material_names = material_names(spec);
     const auto one = [](const char* name, real value) { return io::SolverArray{name, 1, {value}}; };
     const RunTimings& t = p.timings;
-    const std::vector<io::SolverArray> arrays{
+    std::vector<io::SolverArray> arrays{
         one("run.next_output", p.next_output),
         one("run.next_checkpoint", p.next_checkpoint),
         one("run.courant_h", p.courant_h),
@@ -77,6 +135,9 @@ void write_checkpoint(const fs::path& file, const model::CaseSpec& spec,
         {"probes.min", 1, probes.min},
         {"probes.max", 1, probes.max},
     };
+    if (envelope != nullptr)
+        add_envelope(arrays, *envelope, static_cast<std::size_t>(basal_count(cloud)),
+                     spec.materials.size());
     const std::vector<io::TextList> text{{"warnings", p.warnings}};
     io::write_state(file, header, cloud, arrays, text);
 }
@@ -126,6 +187,11 @@ Checkpoint read_checkpoint(const fs::path& file, const model::CaseSpec& spec,
     c.probes.row = a.get("probes.row", columns);
     c.probes.min = a.get("probes.min", columns);
     c.probes.max = a.get("probes.max", columns);
+
+    const index_t basal = basal_count(state.cloud);
+    if (basal > 0 && a.has("envelope.state"))
+        c.envelope =
+            read_envelope_state(a, name, static_cast<std::size_t>(basal), spec.materials.size());
 
     for (auto& list : state.text)
         if (list.name == "warnings") p.warnings = std::move(list.values);

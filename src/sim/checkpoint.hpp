@@ -12,18 +12,26 @@
 //   /solver/run.volume_start      k    kept mesh volume per material at t = 0, m3
 //   /solver/probes.state          2    samples taken, time of the last one
 //   /solver/probes.row / .min / .max   one value per probes.csv column
+//   /solver/envelope.state        3    1 once the first update was done, time of the last
+//                                      update, still-water level (sim/Envelope.hpp)
+//   /solver/envelope.NAME         n x c  the envelope arrays of the n basal nodes in cloud
+//                                      order: initial_water_elevation, max_surface_elevation,
+//                                      max_speed, wetted (c = 1), max_flow_height,
+//                                      flow_height, arrival_time (c = k materials)
 //   /text/warnings                     the warnings so far (summary.json)
 //
 // The header's time, step and dt are the run's; case_hash ties the file to its case file.
-// Later state (envelopes on basal nodes, material state) goes in as more /solver arrays or
-// groups: readers ignore what they do not know, and a checkpoint without them starts them
-// afresh.
+// The envelope arrays are there only when the case has basal nodes. Later state (material
+// state) goes in as more /solver arrays or groups: readers ignore what they do not know, and a
+// checkpoint without them (the envelope included) starts them afresh.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "model/CaseSpec.hpp"
 #include "model/ParticleCloud.hpp"
+#include "sim/Envelope.hpp"
 #include "sim/Probes.hpp"
 #include "sim/Simulation.hpp"
 
@@ -51,18 +59,22 @@ struct Checkpoint {
     model::ParticleCloud cloud;
     RunProgress progress;
     ProbeState probes;
-    std::string frana_version; ///< that wrote it
+    std::optional<EnvelopeState> envelope; ///< absent in a checkpoint without basal nodes
+    std::string frana_version;             ///< that wrote it
 };
 
 /// Writes the checkpoint atomically (the previous file stays until the new one is complete).
-/// Throws InputError "FILE: cannot write ..." if it cannot be written.
+/// `envelope` (may be null) has one row per basal node of `cloud`; std::invalid_argument if
+/// not. Throws InputError "FILE: cannot write ..." if it cannot be written.
 void write_checkpoint(const std::filesystem::path& file, const model::CaseSpec& spec,
                       const std::string& case_hash, const model::ParticleCloud& cloud,
-                      const RunProgress& progress, const ProbeState& probes);
+                      const RunProgress& progress, const ProbeState& probes,
+                      const EnvelopeState* envelope = nullptr);
 
 /// Reads a checkpoint of `spec`'s case. Throws InputError, one line naming the file, if it is
 /// missing, not a checkpoint, corrupt or truncated, written for another case file (its case
-/// hash is not `case_hash`) or for other materials or probes.
+/// hash is not `case_hash`) or for other materials or probes, or whose envelope arrays do not
+/// have one row per basal node.
 [[nodiscard]] Checkpoint read_checkpoint(const std::filesystem::path& file,
                                          const model::CaseSpec& spec, const std::string& case_hash);
 

@@ -944,7 +944,8 @@ TEST(CaseToml, BadProbesNameTheKey) {
     };
     const Bad cases[] = {
         {"name = \"a\"\nkind = \"front\"\nmaterial = \"water\"\ncolour = 1\n", "probe[1].colour",
-         "unknown key (expected one of name, kind, material, axis, point, radius, wall)"},
+         "unknown key (expected one of name, kind, material, axis, point, radius, wall, line, "
+         "width)"},
         {"kind = \"front\"\nmaterial = \"water\"\n", "probe[1].name", "missing required key"},
         {"name = \"\"\nkind = \"front\"\nmaterial = \"water\"\n", "probe[1].name", "is empty"},
         {"name = \"a,b\"\nkind = \"front\"\nmaterial = \"water\"\n", "probe[1].name",
@@ -960,7 +961,7 @@ TEST(CaseToml, BadProbesNameTheKey) {
          "\"time\" is the first column of probes.csv"},
         {"name = \"a\"\nmaterial = \"water\"\n", "probe[1].kind",
          "missing required key (expected one of front, gauge, force, volume, kinetic, "
-         "centroid)"},
+         "centroid, runup)"},
         {"name = \"a\"\nkind = \"speed\"\nmaterial = \"water\"\n", "probe[1].kind",
          "unknown value \"speed\""},
         {"name = \"a\"\nkind = \"front\"\n", "probe[1].material",
@@ -969,7 +970,7 @@ TEST(CaseToml, BadProbesNameTheKey) {
          "unknown material \"mud\" (expected one of the declared materials: water, sand)"},
         {"name = \"a\"\nkind = \"force\"\nwall = 1\nmaterial = \"water\"\n", "probe[1].material",
          "does not apply to a force probe (expected material only with kind = front, gauge, "
-         "volume, kinetic, centroid)"},
+         "volume, kinetic, centroid, runup)"},
         {"name = \"a\"\nkind = \"gauge\"\nmaterial = \"water\"\npoint = [0, 0]\naxis = \"x\"\n",
          "probe[1].axis", "does not apply to a gauge probe (expected axis only with kind = front)"},
         {"name = \"a\"\nkind = \"front\"\nmaterial = \"water\"\npoint = [0, 0]\n", "probe[1].point",
@@ -1228,4 +1229,138 @@ TEST(CaseTomlResolution, GisSpacingAgreesOrComesFromTheResolution) {
     // No gis.spacing and a resolution without one: gis.spacing is required as without them.
     EXPECT_THAT(error_of(gis_case + "[resolution]\nquick = {spacing = 5}\npaper = {dt = 1e-3}\n"),
                 StartsWith(file + "gis.spacing: missing required key"));
+}
+
+// --- water materials and runup probes ----------------------------------------------------------
+
+TEST(CaseToml, WaterKeyMarksAMaterial) {
+    Parts p;
+    EXPECT_FALSE(parse(p).materials[0].water); // default: not water
+    p.materials += "water = true\n";
+    p.materials += "[[material]]\nname = \"mud\"\nmodel = \"bingham\"\ndensity = 1800\n"
+                   "viscosity = 10\nyield_stress = 100\nwater = false\n";
+    const fm::CaseSpec s = parse(p);
+    EXPECT_TRUE(s.materials[0].water);
+    EXPECT_FALSE(s.materials[1].water);
+    EXPECT_TRUE(s.materials.has_water());
+}
+
+TEST(CaseToml, BadWaterValueNamesTheKey) {
+    Parts p;
+    p.materials += "water = 3\n";
+    const std::string message = error_of(p);
+    expect_error_at(message, "material[1].water");
+    EXPECT_THAT(message, HasSubstr("is an integer (expected true or false)"));
+    p = Parts{};
+    p.materials += "water = \"yes\"\n";
+    expect_error_at(error_of(p), "material[1].water");
+}
+
+namespace {
+/// A [gis] case whose reservoir is filled with material "lake"; `lake_water` is its water
+/// line ("" for none).
+std::string reservoir_case(const std::string& lake_water) {
+    return "[case]\nname = \"valley\"\n"
+           "[[material]]\nname = \"rock\"\nmodel = \"frictional\"\ndensity = 2500\n"
+           "viscosity = 1\nfriction_angle = 30\n"
+           "[[material]]\nname = \"lake\"\nmodel = \"newtonian\"\ndensity = 1000\n"
+           "viscosity = 1e-3\n" +
+           lake_water +
+           "[gis]\ndem = \"dem.tif\"\ncrs = \"EPSG:32633\"\nspacing = 10\n"
+           "[[gis.release]]\nmaterial = \"rock\"\nrupture = \"rupture.tif\"\n"
+           "[[gis.reservoir]]\nmaterial = \"lake\"\nlevel = 722.5\nseed = [1, 2]\n"
+           "[[basal]]\nsurface = \"gis\"\n"
+           "slip = [{material = \"rock\", h_slip = 0.5, friction_angle = 25}]\n";
+}
+} // namespace
+
+TEST(CaseToml, ReservoirMaterialIsWater) {
+    for (const char* line : {"", "water = true\n"}) {
+        const fm::CaseSpec s = fi::parse_case(reservoir_case(line), case_file);
+        EXPECT_FALSE(s.materials[0].water) << line;
+        EXPECT_TRUE(s.materials[1].water) << line;
+    }
+    const std::string message = error_of(reservoir_case("water = false\n"));
+    expect_error_at(message, "gis.reservoir[1].material");
+    EXPECT_THAT(message, HasSubstr("material \"lake\" fills a reservoir, but material[2].water "
+                                   "is false"));
+}
+
+namespace {
+/// Parts with water as water, sand, a floor plane as [[basal]], and `probes`.
+Parts with_runup(const std::string& probes, bool basal = true) {
+    Parts p;
+    p.materials += "water = true\n[[material]]\nname = \"sand\"\nmodel = \"frictional\"\n"
+                   "density = 1400\nviscosity = 1\nfriction_angle = 30\n";
+    if (basal)
+        p.tail = "[[basal]]\nplane = {point = [0, 0, 0], normal = [0, 0, 1]}\n"
+                 "extent = [[0, 0], [1, 1]]\n"
+                 "slip = [{material = \"sand\", h_slip = 0, friction_angle = 0}, "
+                 "{material = \"water\", h_slip = 0, friction_angle = 0}]\n";
+    p.tail += probes;
+    return p;
+}
+} // namespace
+
+TEST(CaseToml, RunupProbeIsRead) {
+    const fm::CaseSpec s =
+        parse(with_runup("[[probe]]\nname = \"R\"\nkind = \"runup\"\nmaterial = \"water\"\n"
+                         "line = [[0.1, 0.2], [0.9, 0.25]]\nwidth = 0.05\n"
+                         "[[probe]]\nname = \"R2\"\nkind = \"runup\"\nmaterial = \"water\"\n"
+                         "line = [[0, 0], [1, 0]]\n"));
+    ASSERT_EQ(s.probes.size(), 2u);
+    const fm::ProbeSpec& r = s.probes[0];
+    EXPECT_EQ(r.kind, fm::ProbeKind::runup);
+    EXPECT_EQ(r.material, 0);
+    EXPECT_EQ(r.line[0][0], 0.1);
+    EXPECT_EQ(r.line[0][1], 0.2);
+    EXPECT_EQ(r.line[1][0], 0.9);
+    EXPECT_EQ(r.line[1][1], 0.25);
+    EXPECT_EQ(r.width, 0.05);
+    EXPECT_EQ(s.probes[1].width, s.numerics.spacing); // default: h
+    EXPECT_EQ(fm::column_names(r), std::vector<std::string>{"R"});
+}
+
+TEST(CaseToml, BadRunupProbesNameTheKey) {
+    struct Bad {
+        const char* probe;
+        const char* key;
+        const char* says;
+    };
+    const std::string head = "name = \"R\"\nkind = \"runup\"\n";
+    const Bad cases[] = {
+        {"material = \"water\"\n", "probe[1].line",
+         "missing required key (expected [[x0, y0], [x1, y1]]"},
+        {"material = \"water\"\nline = [[0, 0], [1, 0], [2, 0]]\n", "probe[1].line",
+         "has 3 points (expected [[x0, y0], [x1, y1]]"},
+        {"material = \"water\"\nline = [[0, 0]]\n", "probe[1].line", "has 1 point ("},
+        {"material = \"water\"\nline = [0, 0]\n", "probe[1].line[1]", "is an integer"},
+        {"material = \"water\"\nline = [[0, 0], [1, 0, 0]]\n", "probe[1].line[2]",
+         "has 3 elements"},
+        {"material = \"water\"\nline = \"diagonal\"\n", "probe[1].line", "is a string"},
+        {"material = \"water\"\nline = [[0, 0], [1, 0]]\nwidth = 0\n", "probe[1].width",
+         "0 is out of range (expected a number > 0)"},
+        {"material = \"water\"\nline = [[0, 0], [1, 0]]\nwidth = -0.1\n", "probe[1].width",
+         "out of range"},
+        {"material = \"sand\"\nline = [[0, 0], [1, 0]]\n", "probe[1].material",
+         "material \"sand\" is not water (expected a material with water = true"},
+        {"line = [[0, 0], [1, 0]]\n", "probe[1].material", "missing required key"},
+    };
+    for (const Bad& bad : cases) {
+        SCOPED_TRACE(bad.probe);
+        const std::string message =
+            error_of(with_runup("[[probe]]\n" + head + std::string(bad.probe)));
+        expect_error_at(message, bad.key);
+        EXPECT_THAT(message, HasSubstr(bad.says));
+    }
+    // Line and width belong to runup probes only; a runup probe needs a sliding surface.
+    std::string message = error_of(with_runup(
+        "[[probe]]\nname = \"g\"\nkind = \"gauge\"\nmaterial = \"water\"\npoint = [0, 0]\n"
+        "width = 0.1\n"));
+    expect_error_at(message, "probe[1].width");
+    EXPECT_THAT(message, HasSubstr("width only with kind = runup"));
+    message = error_of(with_runup(
+        "[[probe]]\n" + head + "material = \"water\"\nline = [[0, 0], [1, 0]]\n", false));
+    expect_error_at(message, "probe[1].kind");
+    EXPECT_THAT(message, HasSubstr("the case has no [[basal]]"));
 }

@@ -19,6 +19,7 @@
 #include "io/case_toml.hpp"
 #include "io/state_h5.hpp"
 #include "sim/checkpoint.hpp"
+#include "unit/sim/envelope_fixtures.hpp"
 
 namespace {
 
@@ -260,6 +261,90 @@ TEST_F(CheckpointTest, CorruptedBytesAreCaughtOrHarmless) {
     std::ofstream(file, std::ios::binary) << damaged;
     const std::string msg = input_error_of(file);
     EXPECT_NE(msg.find("does not match its content_hash"), std::string::npos) << msg;
+}
+
+// The envelope of a case with basal nodes travels in the checkpoint, bitwise (NaN arrival
+// times and surfaces included); a run resumed from it continues the maxima exactly as the
+// unbroken run; a checkpoint without envelope arrays starts the envelope afresh.
+class CheckpointEnvelopeTest : public frana::test::TestFolder {};
+
+TEST_F(CheckpointEnvelopeTest, ResumedEnvelopeContinuesTheMaxima) {
+    frana::model::CaseSpec spec = frana::io::parse_case(case_text, dir_ / "case.toml");
+    spec.materials.set_water(0, true);
+    frana::test::Layer layer(5, 4);
+    const auto node = layer.block(
+        0, 4, 0, 3, 2, layer.h, [](int, int, int) { return 0; }, 0.15);
+    const auto set_top = [&](real z, real speed) {
+        for (const auto& column : node)
+            for (const auto& n : column) {
+                layer.cloud.position()[n.back()].z() = z;
+                layer.cloud.velocity()[n.back()] = Vec3(speed, 0, 0);
+            }
+    };
+    // The case's materials are water (id 0) and mud: the layer's nodes are water.
+    const auto envelope_of = [&](const frana::model::ParticleCloud& cloud) {
+        frana::sim::EnvelopeOptions o;
+        o.spacing = layer.h;
+        return Envelope(cloud, spec.materials, o);
+    };
+    Envelope unbroken = envelope_of(layer.cloud);
+    unbroken.update(0, layer.cloud, layer.mesh);
+    set_top(3.5 * layer.h, 2.0);
+    unbroken.update(0.1, layer.cloud, layer.mesh);
+
+    const fs::path file = dir_ / "checkpoint.h5";
+    const EnvelopeState saved = unbroken.state();
+    RunProgress progress;
+    progress.dt = 1e-3;
+    progress.volume_start = {0, 0};
+    ProbeState probes;
+    probes.row = probes.min = probes.max = {0, 0, 0, 0};
+    write_checkpoint(file, spec, "h", layer.cloud, progress, probes, &saved);
+    set_top(1.25 * layer.h, 0.5);
+    unbroken.update(0.2, layer.cloud, layer.mesh);
+
+    Checkpoint c = read_checkpoint(file, spec, "h");
+    ASSERT_TRUE(c.envelope.has_value());
+    const EnvelopeState& r = *c.envelope;
+    EXPECT_EQ(r.started, saved.started);
+    EXPECT_EQ(r.time, 0.1);
+    EXPECT_TRUE(same_bits<real>(r.max_flow_height, saved.max_flow_height));
+    EXPECT_TRUE(same_bits<real>(r.flow_height, saved.flow_height));
+    EXPECT_TRUE(same_bits<real>(r.arrival_time, saved.arrival_time));
+    EXPECT_TRUE(same_bits<real>(r.max_surface_elevation, saved.max_surface_elevation));
+    EXPECT_TRUE(same_bits<real>(r.initial_water_elevation, saved.initial_water_elevation));
+    EXPECT_TRUE(same_bits<real>(r.max_speed, saved.max_speed));
+    EXPECT_EQ(r.wetted, saved.wetted);
+    EXPECT_TRUE(same_bits<real>(std::span<const real>(&r.still_water_level, 1),
+                                std::span<const real>(&saved.still_water_level, 1)));
+
+    // Continue on the checkpoint's cloud (the same nodes in the same order).
+    Envelope resumed = envelope_of(c.cloud);
+    resumed.restore(r);
+    set_top(1.25 * layer.h, 0.5);
+    resumed.update(0.2, layer.cloud, layer.mesh);
+    const auto& a = unbroken.data();
+    const auto& b = resumed.data();
+    EXPECT_TRUE(same_bits<real>(a.max_flow_height, b.max_flow_height));
+    EXPECT_TRUE(same_bits<real>(a.flow_height, b.flow_height));
+    EXPECT_TRUE(same_bits<real>(a.arrival_time, b.arrival_time));
+    EXPECT_TRUE(same_bits<real>(a.max_surface_elevation, b.max_surface_elevation));
+    EXPECT_TRUE(same_bits<real>(a.initial_water_elevation, b.initial_water_elevation));
+    EXPECT_TRUE(same_bits<real>(a.max_speed, b.max_speed));
+    EXPECT_EQ(a.wetted, b.wetted);
+    // The maxima are those of the raised state, not of the last one.
+    const index_t inside = layer.row_of(1, 1);
+    EXPECT_NEAR(b.max_flow_height[static_cast<std::size_t>(2 * inside)], 3.5 * layer.h, 1e-15);
+    EXPECT_NEAR(b.flow_height[static_cast<std::size_t>(2 * inside)], 1.25 * layer.h, 1e-15);
+    EXPECT_EQ(b.max_speed[static_cast<std::size_t>(inside)], 2.0);
+
+    // Without an envelope: none read back. With one of the wrong size: refused on writing.
+    write_checkpoint(file, spec, "h", layer.cloud, progress, probes);
+    EXPECT_FALSE(read_checkpoint(file, spec, "h").envelope.has_value());
+    EnvelopeState short_state = saved;
+    short_state.max_flow_height.pop_back();
+    EXPECT_THROW(write_checkpoint(file, spec, "h", layer.cloud, progress, probes, &short_state),
+                 std::invalid_argument);
 }
 
 } // namespace

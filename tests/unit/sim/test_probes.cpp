@@ -262,3 +262,69 @@ TEST(Probes, FromACaseSpec) {
     EXPECT_EQ(probes.header(), "time,c.x,c.y,c.z");
     EXPECT_EQ(probes.probes().size(), 1u);
 }
+
+// Run-up: the highest basal node within `width` of the segment whose water height is > 0.
+// Basal nodes on a slope z = x / 2 in two rows, y = 0 and y = 0.3; a small water tet stands
+// over the nodes x <= 0.6 of the first row and over every node of the second.
+TEST(Probes, RunupIsTheHighestWettedBasalNodeNearTheLine) {
+    fmo::MaterialTable materials;
+    materials.add({.name = "sand", .density = 1500, .viscosity = 1});
+    fmo::Material w{.name = "water", .density = 1000, .viscosity = 1e-3};
+    w.water = true;
+    materials.add(w);
+    fmo::ParticleCloud cloud;
+    fm::TetMesh mesh;
+    for (real y : {0.0, 0.3})
+        for (int i = 0; i <= 10; ++i) {
+            const real x = 0.1 * i;
+            fmo::NodeInit basal;
+            basal.position = Vec3(x, y, 0.5 * x);
+            basal.flags = fmo::NodeFlag::basal;
+            basal.normal = Vec3(0, 0, 1);
+            basal.area = 0.01;
+            cloud.add(basal);
+            if (y == 0 && x > 0.65) continue;
+            const Vec3 b(x, y, 0.5 * x);
+            frana::Tet t{};
+            const Vec3 corners[4] = {b + Vec3(-0.01, -0.01, 0.001), b + Vec3(0.02, -0.01, 0.001),
+                                     b + Vec3(-0.01, 0.02, 0.001), b + Vec3(0, 0, 0.05)};
+            for (int k = 0; k < 4; ++k) {
+                fmo::NodeInit n;
+                n.position = corners[k];
+                n.material = 1;
+                t[static_cast<std::size_t>(k)] = cloud.add(n);
+            }
+            mesh.kept.push_back(static_cast<index_t>(mesh.tets.size()));
+            mesh.tets.push_back(t);
+        }
+    fs::EnvelopeOptions o;
+    o.spacing = 0.1;
+    fs::Envelope envelope(cloud, materials, o);
+    envelope.update(0, cloud, mesh);
+
+    const auto runup = [](std::string name, std::array<std::array<real, 2>, 2> line, real width,
+                          index_t material = 1) {
+        auto p = probe(std::move(name), fmo::ProbeKind::runup, material);
+        p.line = line;
+        p.width = width;
+        return p;
+    };
+    fs::ProbeSet probes(
+        {runup("first", {{{0, 0}, {1, 0}}}, 0.05), runup("second", {{{0, 0.26}, {1, 0.26}}}, 0.05),
+         runup("narrow", {{{0, 0.26}, {1, 0.26}}}, 0.03),
+         runup("short", {{{0, 0}, {0.2, 0}}}, 0.05), runup("point", {{{0.5, 0}, {0.5, 0}}}, 0.05),
+         runup("sand", {{{0, 0}, {1, 0}}}, 0.05, 0), runup("away", {{{5, 5}, {6, 5}}}, 0.05)},
+        materials);
+    const auto row = probes.sample(0, cloud, mesh, materials, {}, &envelope);
+    EXPECT_DOUBLE_EQ(row[0], 0.3);   // x = 0.6, the last wetted node of the first row
+    EXPECT_DOUBLE_EQ(row[1], 0.5);   // the whole second row is wet, 0.04 from the line
+    EXPECT_TRUE(std::isnan(row[2])); // ... but not within 0.03
+    EXPECT_DOUBLE_EQ(row[3], 0.1);   // x <= 0.25 along the short segment
+    EXPECT_DOUBLE_EQ(row[4], 0.25);  // a degenerate segment is a point
+    EXPECT_TRUE(std::isnan(row[5])); // no sand anywhere
+    EXPECT_TRUE(std::isnan(row[6]));
+    EXPECT_NE(probes.row().find(",nan,"), std::string::npos); // NaN as for the other probes
+    // Without an envelope (a case without basal nodes) every run-up is NaN.
+    const auto none = probes.sample(0, cloud, mesh, materials, {});
+    EXPECT_TRUE(std::isnan(none[0]));
+}
