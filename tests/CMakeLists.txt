@@ -44,6 +44,10 @@ add_test(NAME cli.gis_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gis_run.sh $<TARGET_FILE:frana>
                  ${CMAKE_CURRENT_BINARY_DIR}/output/cli_gis_run)
 set_tests_properties(cli.gis_run PROPERTIES LABELS unit)
+add_test(NAME cli.post
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/post.sh $<TARGET_FILE:frana>
+                 $<TARGET_FILE:frana_unit_tests> ${CMAKE_CURRENT_BINARY_DIR}/output/cli_post)
+set_tests_properties(cli.post PROPERTIES LABELS unit)
 add_test(NAME cli.resolution
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resolution.sh $<TARGET_FILE:frana>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/output/cli_resolution)

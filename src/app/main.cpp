@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
+#include "app/post_command.hpp"
 #include "core/error.hpp"
 #include "core/exit_codes.hpp"
 #include "core/memory.hpp"
@@ -68,6 +69,21 @@ int main(int argc, char** argv) {
                   "continue from OUT/checkpoint.h5 (written for the same case file and "
                   "resolution)");
 
+    frana::app::PostCommandOptions post_options;
+    auto* post = cli.add_subcommand(
+        "post", "run-up contours, deposit outline, GeoTIFF maps, metrics and PNG maps of a run");
+    post->add_option("out", post_options.out, "the output folder of frana run")->required();
+    post->add_option("--trimline", post_options.trimline,
+                     "observed trimline, any vector file OGR reads (default: the case's "
+                     "[gis.observations] trimline)")
+        ->option_text("FILE");
+    post->add_option("--deposit", post_options.deposit,
+                     "observed deposit outline, any vector file OGR reads (default: the case's)")
+        ->option_text("FILE");
+    post->add_option("--threshold", post_options.threshold,
+                     "deposit thickness of the outline, m (default: h / 2)")
+        ->option_text("T");
+
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -84,6 +100,7 @@ int main(int argc, char** argv) {
         }
         if (info->parsed()) return frana::app::info(case_file, common);
         if (prepare->parsed()) return frana::app::prepare(case_file, out_dir, common);
+        if (post->parsed()) return frana::app::post(post_options);
         if (run->parsed()) {
             frana::install_stop_handlers();
             return frana::app::run(case_file, out_dir, common, run_options);
