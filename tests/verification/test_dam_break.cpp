@@ -17,6 +17,7 @@
 
 #include <fmt/format.h>
 
+#include "io/case_toml.hpp"
 #include "sim/Simulation.hpp"
 #include "sim/initial_state.hpp"
 
@@ -52,6 +53,32 @@ real at(const std::vector<Sample>& s, real T) {
         }
     return std::nan("");
 }
+
+/// Runs cases/lab/dambreak at a resolution of its file to T = 3 into `out`.
+frana::sim::RunSummary run_dam_break(const std::string& resolution, const fsys::path& out) {
+    constexpr real L = 0.146, g = 9.81;
+    const fsys::path source = FRANA_SOURCE_DIR;
+    fsys::remove_all(out);
+    auto state = frana::sim::build_initial_state(
+        frana::io::load_case(source / "cases/lab/dambreak/case.toml", resolution), 2);
+    frana::sim::RunOptions options;
+    options.out = out;
+    options.threads = 2;
+    options.end_time = 3.0 / std::sqrt(2 * g / L);
+    options.progress = false;
+    frana::sim::Simulation simulation(std::move(state.spec), std::move(state.cloud),
+                                      std::move(state.solids), std::move(state.mesher), options);
+    return simulation.run();
+}
+
+/// Largest relative change of the volume probe (column 2 of probes.csv) over the run.
+real worst_volume_change(const fsys::path& probes) {
+    const auto volume = read_csv_pairs(probes, 2);
+    real worst = 0;
+    for (const auto& s : volume) worst = std::max(worst, std::abs(s.Z / volume.front().Z - 1));
+    return volume.size() > 10 ? worst : std::nan("");
+}
+
 } // namespace
 
 class DamBreak : public ::testing::Test {
@@ -62,21 +89,7 @@ public:
 
     /// The run, shared by the tests of the suite.
     static const frana::sim::RunSummary& run() {
-        static const frana::sim::RunSummary summary = [] {
-            const fsys::path source = FRANA_SOURCE_DIR;
-            fsys::remove_all(out());
-            auto state =
-                frana::sim::build_initial_state(source / "cases/lab/dambreak/case.toml", 2);
-            frana::sim::RunOptions options;
-            options.out = out();
-            options.threads = 2;
-            options.end_time = 3.0 / time_scale();
-            options.progress = false;
-            frana::sim::Simulation simulation(std::move(state.spec), std::move(state.cloud),
-                                              std::move(state.solids), std::move(state.mesher),
-                                              options);
-            return simulation.run();
-        }();
+        static const frana::sim::RunSummary summary = run_dam_break("L25", out());
         return summary;
     }
 };
@@ -146,16 +159,26 @@ TEST_F(DamBreak, SurgeFrontIsBehindRittersAndAdvances) {
     }
 }
 
-// Not met yet (docs/solver-notes.md): the kept volume changes by -1.3 % to -2.4 % by T = 3
-// (runs differ with the threads' summation order); the thin surge, whose nodes are all on the
-// free surface and carry no continuity equation, loses it.
+// Not met at dt = 5e-4 (docs/solver-notes.md): the kept volume changes by -1.2 % to -2.2 % by
+// T = 3 (runs differ with the threads' summation order); the thin surge, whose nodes are all
+// on the free surface and carry no continuity equation, loses it. The error is first order in
+// dt: DamBreakHalfStepNightly holds the bound at dt = 2.5e-4.
 TEST_F(DamBreak, DISABLED_VolumeWithinTwoPercentUpToT3) {
     const auto& summary = run();
-    const auto volume = read_csv_pairs(out() / "probes.csv", 2);
-    ASSERT_GT(volume.size(), 10u);
-    real worst = 0;
-    for (const auto& s : volume) worst = std::max(worst, std::abs(s.Z / volume.front().Z - 1));
+    const real worst = worst_volume_change(out() / "probes.csv");
     std::printf("largest volume change up to T = 3: %.2f %%\n", 100 * worst);
+    EXPECT_LT(worst, 0.02);
+    EXPECT_NEAR(summary.volume_end.at(0) / summary.volume_start.at(0), 1.0, 0.02);
+}
+
+// The volume bound of the dam break (2 % up to T = 3) at half the step, dt = 2.5e-4 (Courant
+// number about 0.13): measured -0.84 % at the end, 1.06 % at worst (dt = 5e-4: -2.1 %, 2.2 %).
+TEST(DamBreakHalfStepNightly, VolumeWithinTwoPercentUpToT3) {
+    const fsys::path out = fsys::path(FRANA_TEST_OUTPUT_DIR) / "dam_break_half_dt";
+    const auto summary = run_dam_break("L25_half_dt", out);
+    const real worst = worst_volume_change(out / "probes.csv");
+    std::printf("dt = 2.5e-4: largest volume change up to T = 3: %.2f %%, at the end %+.2f %%\n",
+                100 * worst, 100 * (summary.volume_end.at(0) / summary.volume_start.at(0) - 1));
     EXPECT_LT(worst, 0.02);
     EXPECT_NEAR(summary.volume_end.at(0) / summary.volume_start.at(0), 1.0, 0.02);
 }
