@@ -237,6 +237,14 @@ public:
     }
 
     /// Dataset `path` (named `name` in `group`) of rows x columns values (Shape::list: 1-D).
+    /// A creation property list without object timestamps: the same envelope gives the same
+    /// bytes (a resumed run and an unbroken one are compared file to file).
+    [[nodiscard]] Id untimed(hid_t kind, const std::string& path) const {
+        Id plist = make(H5Pcreate(kind), H5Pclose, path);
+        check(H5Pset_obj_track_times(plist.get(), false), path);
+        return plist;
+    }
+
     template <typename T>
     void array(hid_t group, const std::string& path, const char* name, std::span<const T> values,
                Shape shape, hsize_t rows) const {
@@ -244,7 +252,7 @@ public:
         const hsize_t columns = shape.columns;
         const std::array<hsize_t, 2> dims{rows, columns};
         const Id space = make(H5Screate_simple(rank, dims.data(), nullptr), H5Sclose, path);
-        const Id dcpl = make(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, path);
+        const Id dcpl = untimed(H5P_DATASET_CREATE, path);
         if (rows > chunk_rows && (!shape.table || columns > 0)) {
             const std::array<hsize_t, 2> chunk{chunk_rows, columns};
             check(H5Pset_chunk(dcpl.get(), rank, chunk.data()), path);
@@ -274,8 +282,9 @@ public:
         const hsize_t count = values.size();
         const Id type = string_type(size, path);
         const Id space = make(H5Screate_simple(1, &count, nullptr), H5Sclose, path);
+        const Id dcpl = untimed(H5P_DATASET_CREATE, path);
         Id dataset = make(
-            H5Dcreate2(loc, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+            H5Dcreate2(loc, name, type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
             H5Dclose, path);
         if (count > 0)
             check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()),
@@ -284,7 +293,8 @@ public:
     }
 
     [[nodiscard]] Id group(hid_t loc, const char* name, const std::string& path) const {
-        return make(H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, path);
+        const Id gcpl = untimed(H5P_GROUP_CREATE, path);
+        return make(H5Gcreate2(loc, name, H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose, path);
     }
 
 private:
@@ -483,7 +493,8 @@ void write_envelope(const fs::path& file, const EnvelopeData& data) {
     // long CRS WKT) are stored, which the earliest format refuses.
     const Id fapl = w.make(file_access(), H5Pclose, "the file");
     w.check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "the file");
-    Id h5 = w.make(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
+    const Id fcpl = w.untimed(H5P_FILE_CREATE, "the file"); // the root group's timestamps
+    Id h5 = w.make(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose,
                    "the file");
     const auto n = static_cast<hsize_t>(data.position.size());
     const auto k = static_cast<hsize_t>(data.materials.size());

@@ -1,9 +1,11 @@
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -155,6 +157,21 @@ TEST_F(EnvelopeH5, MismatchedSizesAreRefusedBeforeWriting) {
     d = sample();
     d.grid->ij[1] = {4, 0}; // outside the 4 x 3 grid
     EXPECT_THROW(fi::write_envelope(file, d), frana::InputError);
+}
+
+// A resumed run and an unbroken one are compared file to file: the same envelope written at
+// two different wall-clock seconds gives the same bytes (no object timestamps in the file).
+TEST_F(EnvelopeH5, SameEnvelopeGivesTheSameBytes) {
+    const auto bytes = [](const std::filesystem::path& f) {
+        std::ifstream in(f, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    fi::write_envelope(dir_ / "a.h5", sample());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+    fi::write_envelope(dir_ / "b.h5", sample());
+    const std::string a = bytes(dir_ / "a.h5"), b = bytes(dir_ / "b.h5");
+    ASSERT_GT(a.size(), 0u);
+    EXPECT_TRUE(a == b) << "files differ (" << a.size() << " and " << b.size() << " bytes)";
 }
 
 TEST_F(EnvelopeH5, TruncatedFileIsAnInputError) {
