@@ -184,8 +184,17 @@ std::vector<real> resample(const Source& src, const NodeGrid& grid) {
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
+    // GDALWarp warps every band of its input: give it a virtual raster of the first band only,
+    // or a raster with thousands of bands (a damaged header) would take minutes.
+    const char* band1_args[] = {"-of", "VRT", "-b", "1", nullptr};
+    GDALTranslateOptions* band1_options =
+        GDALTranslateOptionsNew(const_cast<char**>(band1_args), nullptr);
+    Dataset band1(GDALDataset::FromHandle(
+        GDALTranslate("", GDALDataset::ToHandle(ds.get()), band1_options, nullptr)));
+    GDALTranslateOptionsFree(band1_options);
+    if (!band1) fail(src, fmt::format("cannot be read ({})", detail::gdal_reason()));
     GDALWarpAppOptions* options = GDALWarpAppOptionsNew(argv.data(), nullptr);
-    GDALDatasetH in = GDALDataset::ToHandle(ds.get());
+    GDALDatasetH in = GDALDataset::ToHandle(band1.get());
     int usage_error = 0;
     Dataset out(GDALDataset::FromHandle(GDALWarp("", nullptr, 1, &in, options, &usage_error)));
     GDALWarpAppOptionsFree(options);

@@ -5,9 +5,11 @@
 #
 # Harnesses (one frana_fuzz_harness() each, one corpus folder each under corpus/):
 #   fuzz_case_toml   io::parse_case, the case file reader (src/io/case_toml.cpp)
-#   (gis)            the raster and vector loaders of gis/ go here: add a harness
-#                    fuzz_gis_<reader>.cpp and a corpus/gis_<reader>/ folder, and list it in
-#                    run.sh's HARNESSES. It will link GDAL, so give it its own target.
+#   fuzz_gis_raster  gis::inspect_raster and gis::resample, the raster reader (gis/raster.cpp)
+#   fuzz_gis_vector  gis::read_paths, centre_lonlat, polygon_envelope and rasterize, the vector
+#                    reader (gis/vector.cpp)
+# The GIS harnesses link the system's GDAL, which is not instrumented: the fuzzer sees the
+# coverage of gis/ only, and ASan sees in GDAL only what its interceptors see (memcpy, frees).
 cmake_minimum_required(VERSION 3.25)
 project(frana_fuzz LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
@@ -21,6 +23,7 @@ get_filename_component(FRANA_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(GDAL REQUIRED)
 
 set(FRANA_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
                      -fno-omit-frame-pointer -g -O1)
@@ -40,6 +43,15 @@ target_link_options(frana_fuzz_case PUBLIC -fsanitize=address,undefined)
 target_compile_definitions(frana_fuzz_case PUBLIC TOML_HEADER_ONLY=1)
 target_link_libraries(frana_fuzz_case PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus)
 
+# The GIS readers with what they depend on (the readers and their GDAL helpers), instrumented.
+add_library(frana_fuzz_gis STATIC
+            ${FRANA_ROOT}/gis/raster.cpp ${FRANA_ROOT}/gis/vector.cpp
+            ${FRANA_ROOT}/gis/gdal_support.cpp ${FRANA_ROOT}/src/core/error.cpp)
+target_include_directories(frana_fuzz_gis PUBLIC ${FRANA_ROOT} ${FRANA_ROOT}/src)
+target_compile_options(frana_fuzz_gis PUBLIC ${FRANA_FUZZ_FLAGS} PRIVATE -fsanitize=fuzzer-no-link)
+target_link_options(frana_fuzz_gis PUBLIC -fsanitize=address,undefined)
+target_link_libraries(frana_fuzz_gis PUBLIC Eigen3::Eigen GDAL::GDAL fmt::fmt)
+
 function(frana_fuzz_harness name library)
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
@@ -48,3 +60,5 @@ function(frana_fuzz_harness name library)
 endfunction()
 
 frana_fuzz_harness(fuzz_case_toml frana_fuzz_case)
+frana_fuzz_harness(fuzz_gis_raster frana_fuzz_gis)
+frana_fuzz_harness(fuzz_gis_vector frana_fuzz_gis)

@@ -11,7 +11,7 @@ set -euo pipefail
 seconds=${1:?seconds per harness} build=${2:?build folder}
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
-HARNESSES=(case_toml) # fuzz_<name>.cpp; corpus/<name>/; gis readers go here as they come
+HARNESSES=(case_toml gis_raster gis_vector) # fuzz_<name>.cpp; corpus/<name>/
 
 cxx=$(command -v clang++-14 || command -v clang++ || true)
 if [ -z "$cxx" ] || ! ls /usr/lib/llvm-14/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
