@@ -63,7 +63,7 @@ target_link_libraries(frana_gis PUBLIC frana_lib PRIVATE GDAL::GDAL PROJ::proj)
 file(GLOB FRANA_POST_SOURCES CONFIGURE_DEPENDS postprocess/*.cpp)
 add_library(frana_post ${FRANA_POST_SOURCES})
 target_include_directories(frana_post PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(frana_post PUBLIC frana_lib PRIVATE GDAL::GDAL nlohmann_json::nlohmann_json
+target_link_libraries(frana_post PUBLIC frana_lib PRIVATE frana_gis GDAL::GDAL nlohmann_json::nlohmann_json
                       ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS frana_post MODULES ${VTK_LIBRARIES})
 

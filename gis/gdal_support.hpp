@@ -1,6 +1,6 @@
 #pragma once
-// Ownership and error handling of GDAL/OGR objects, shared by the gis/ translation units (not a
-// public header: nothing outside gis/ includes GDAL).
+// Ownership and error handling of GDAL/OGR objects, shared by the gis/ and postprocess/
+// translation units (not a public header: nothing outside those two includes GDAL).
 #include <memory>
 #include <string>
 

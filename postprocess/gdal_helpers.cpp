@@ -1,31 +1,11 @@
 #include "postprocess/gdal_helpers.hpp"
 
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
 
 #include <cpl_conv.h>
 
 namespace frana::post::detail {
-
-QuietGdal::QuietGdal() {
-    static std::once_flag registered;
-    std::call_once(registered, [] { GDALAllRegister(); });
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    CPLErrorReset();
-}
-
-QuietGdal::~QuietGdal() {
-    CPLPopErrorHandler();
-}
-
-std::string gdal_reason(const std::string& fallback) {
-    const char* msg = CPLGetLastErrorMsg();
-    std::string reason = msg != nullptr && *msg != '\0' ? msg : fallback;
-    for (char& c : reason)
-        if (c == '\n' || c == '\r') c = ' ';
-    return reason;
-}
 
 GDALDriver* driver(const char* name) {
     GDALDriver* d = GetGDALDriverManager()->GetDriverByName(name);

@@ -1,6 +1,6 @@
 #pragma once
-// Ownership and error handling of GDAL/OGR objects for the postprocess/ translation units (a
-// private header: only postprocess/*.cpp include it, nothing outside includes GDAL).
+// GDAL/OGR helpers of the postprocess/ translation units (a private header: only
+// postprocess/*.cpp include it, nothing outside gis/ and postprocess/ includes GDAL).
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,31 +11,16 @@
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 
+#include "gis/gdal_support.hpp"
 #include "postprocess/geometry.hpp"
 
 namespace frana::post::detail {
 
-struct DatasetCloser {
-    void operator()(GDALDataset* d) const { GDALClose(GDALDataset::ToHandle(d)); }
-};
-using Dataset = std::unique_ptr<GDALDataset, DatasetCloser>;
-
-struct GeometryDeleter {
-    void operator()(OGRGeometry* g) const { OGRGeometryFactory::destroyGeometry(g); }
-};
-using Geometry = std::unique_ptr<OGRGeometry, GeometryDeleter>;
-
-/// Keeps GDAL from printing to stderr while alive and registers the drivers on first use.
-class QuietGdal {
-public:
-    QuietGdal();
-    QuietGdal(const QuietGdal&) = delete;
-    QuietGdal& operator=(const QuietGdal&) = delete;
-    ~QuietGdal();
-};
-
-/// GDAL's last error message (one line), or `fallback`.
-[[nodiscard]] std::string gdal_reason(const std::string& fallback = "GDAL gave no reason");
+// The ownership wrappers, the quiet error handler and the error text are gis/'s.
+using gis::detail::Dataset;
+using gis::detail::gdal_reason;
+using gis::detail::Geometry;
+using gis::detail::QuietGdal;
 
 /// The driver `name`; throws std::runtime_error if this GDAL lacks it.
 [[nodiscard]] GDALDriver* driver(const char* name);
