@@ -14,6 +14,8 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 
+#include "io/hdf5_support.hpp"
+
 #include "core/error.hpp"
 #include "core/exit_codes.hpp"
 
@@ -32,105 +34,12 @@ constexpr hsize_t chunk_rows = 32768;
 
 // --- HDF5 plumbing ------------------------------------------------------------------------------
 
-/// One HDF5 identifier, closed by its H5?close when it goes out of scope.
-class Id {
-public:
-    using Closer = herr_t (*)(hid_t);
-    Id(hid_t id, Closer closer) : id_(id), close_(closer) {}
-    Id(const Id&) = delete;
-    Id& operator=(const Id&) = delete;
-    Id(Id&& other) noexcept
-        : id_(std::exchange(other.id_, H5I_INVALID_HID)), close_(other.close_) {}
-    Id& operator=(Id&&) = delete;
-    ~Id() { close(); }
-    [[nodiscard]] hid_t get() const { return id_; }
-    herr_t close() {
-        const herr_t status = id_ >= 0 ? close_(id_) : 0;
-        id_ = H5I_INVALID_HID;
-        return status;
-    }
-
-private:
-    hid_t id_;
-    Closer close_;
-};
-
-/// Keeps HDF5 from printing its error stack while alive: errors are reported as exceptions.
-class Quiet {
-public:
-    Quiet() {
-        H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    }
-    Quiet(const Quiet&) = delete;
-    Quiet& operator=(const Quiet&) = delete;
-    ~Quiet() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-
-private:
-    H5E_auto2_t func_ = nullptr;
-    void* data_ = nullptr;
-};
-
-/// The innermost message of HDF5's error stack; clears the stack.
-std::string hdf5_reason() {
-    std::string reason;
-    const auto innermost = [](unsigned n, const H5E_error2_t* error, void* out) -> herr_t {
-        if (n == 0 && error->desc != nullptr) *static_cast<std::string*>(out) = error->desc;
-        return 0;
-    };
-    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &reason);
-    H5Eclear2(H5E_DEFAULT);
-    return reason.empty() ? std::string("HDF5 error") : reason;
-}
-
-/// See io/state_h5.cpp: after a failed read of a corrupt file HDF5 1.10 would list the objects
-/// it could not close at exit, after our one-line error. Every identifier here is closed.
-void skip_hdf5_exit_cleanup() {
-    static const bool done = [] {
-        H5dont_atexit();
-        return true;
-    }();
-    static_cast<void>(done);
-}
-
-template <typename T>
-struct H5Type;
-template <>
-struct H5Type<double> {
-    static hid_t memory() { return H5T_NATIVE_DOUBLE; }
-    static hid_t file() { return H5T_IEEE_F64LE; }
-    static constexpr H5T_class_t type_class = H5T_FLOAT;
-};
-template <>
-struct H5Type<std::int32_t> {
-    static hid_t memory() { return H5T_NATIVE_INT32; }
-    static hid_t file() { return H5T_STD_I32LE; }
-    static constexpr H5T_class_t type_class = H5T_INTEGER;
-};
-template <>
-struct H5Type<std::int64_t> {
-    static hid_t memory() { return H5T_NATIVE_INT64; }
-    static hid_t file() { return H5T_STD_I64LE; }
-    static constexpr H5T_class_t type_class = H5T_INTEGER;
-};
-template <>
-struct H5Type<std::uint8_t> {
-    static hid_t memory() { return H5T_NATIVE_UINT8; }
-    static hid_t file() { return H5T_STD_U8LE; }
-    static constexpr H5T_class_t type_class = H5T_INTEGER;
-};
-
-/// File access: HDF5's advisory lock where the file system has one, no failure where not.
-hid_t file_access() {
-    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-#if H5_VERSION_GE(1, 10, 7) && !(H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 12 && H5_VERS_RELEASE == 0)
-    if (fapl >= 0 && H5Pset_file_locking(fapl, true, true) < 0) {
-        H5Pclose(fapl);
-        return H5I_INVALID_HID;
-    }
-#endif
-    return fapl;
-}
+using Id = h5::Handle;
+using Quiet = h5::QuietErrors;
+using h5::file_access;
+using h5::H5Type;
+using h5::hdf5_reason;
+using h5::skip_hdf5_exit_cleanup;
 
 std::span<const real> flat(const std::vector<Vec3>& v) {
     return v.empty() ? std::span<const real>{}
