@@ -109,8 +109,42 @@ CaseInputs read_inputs(const PostOptions& o) {
     }
 
     const Georeference geo{env.crs_wkt, env.origin, coordinate_decimals(env.spacing)};
+    // An observation must hold something and lie over the case's area: a file without a CRS
+    // (a Shapefile without its .prj) is taken to be in the case CRS, and one in another CRS
+    // then lands far away; comparing with it would give meaningless distances.
+    const auto check_observation = [&](const fs::path& file, const std::string& option,
+                                       const std::vector<const Ring*>& parts, const char* kind) {
+        if (parts.empty())
+            throw_input_error(option, file.string(), fmt::format("holds no {}", kind),
+                              fmt::format("a vector file with at least one {}", kind));
+        double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+        for (const Vec3& p : env.position) {
+            x0 = std::min(x0, p.x());
+            x1 = std::max(x1, p.x());
+            y0 = std::min(y0, p.y());
+            y1 = std::max(y1, p.y());
+        }
+        const double margin = 0.5 * std::max(x1 - x0, y1 - y0) + 10 * env.spacing;
+        for (const Ring* part : parts)
+            for (const Point& q : *part)
+                if (q.x >= x0 - margin && q.x <= x1 + margin && q.y >= y0 - margin &&
+                    q.y <= y1 + margin)
+                    return;
+        throw_input_error(
+            option, file.string(),
+            fmt::format("no vertex lies over the case's area (x {:.6g} to {:.6g}, y {:.6g} to "
+                        "{:.6g} in the case CRS); a file without a CRS (.prj) is read as being "
+                        "in the case CRS",
+                        x0 + env.origin[0], x1 + env.origin[0], y0 + env.origin[1],
+                        y1 + env.origin[1]),
+            "a file over the case's area, with its CRS");
+    };
     if (!o.trimline.empty()) {
         in.trimline = read_lines(o.trimline, "--trimline", geo);
+        std::vector<const Ring*> parts;
+        for (const Line& l : in.trimline)
+            if (!l.empty()) parts.push_back(&l);
+        check_observation(o.trimline, "--trimline", parts, "line");
         in.trimline_source = o.trimline.string();
     } else if (in.gis && !in.gis->observations.trimline.empty()) {
         in.trimline = lines_of(in.gis->observations.trimline);
@@ -118,6 +152,10 @@ CaseInputs read_inputs(const PostOptions& o) {
     }
     if (!o.deposit.empty()) {
         in.deposit = read_polygons(o.deposit, "--deposit", geo);
+        std::vector<const Ring*> parts;
+        for (const Polygon& q : in.deposit)
+            if (!q.outer.empty()) parts.push_back(&q.outer);
+        check_observation(o.deposit, "--deposit", parts, "polygon");
         in.deposit_source = o.deposit.string();
     } else if (in.gis && !in.gis->observations.deposit.empty()) {
         in.deposit = organize_rings(rings_of(in.gis->observations.deposit));

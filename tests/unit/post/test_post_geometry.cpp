@@ -143,6 +143,16 @@ TEST(PostDeposit, OutlineAndIoUOfAnOffsetDisc) {
     // within 0.1 m, the 720-gon within 0.0002 m: 0.005 is a bound with margin.
     EXPECT_NEAR(m.iou, analytic, 0.005);
     EXPECT_NEAR(m.area_ratio, 1, 0.005);
+    // Against the true disc itself, and against it shifted by one radius (the lens).
+    const fp::DepositMetrics same =
+        fp::compare_deposits(outline, disc(syn::deposit_x, syn::deposit_y, r), {});
+    const fp::DepositMetrics lens =
+        fp::compare_deposits(outline, disc(syn::deposit_x + r, syn::deposit_y, r), {});
+    std::printf("deposit: IoU with the true disc %.5f, shifted by one radius %.5f (analytic "
+                "%.5f)\n",
+                same.iou, lens.iou, disc_iou(r, r));
+    EXPECT_GT(same.iou, 0.97);
+    EXPECT_NEAR(lens.iou, disc_iou(r, r), 0.02);
     // Without a release, runout is the extent along the principal axis: a diameter each.
     EXPECT_NEAR(m.simulated.length, 2 * r, 0.5);
     EXPECT_NEAR(m.observed.length, 2 * r, 0.5);

@@ -14,7 +14,9 @@
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <ogr_geometry.h>
 #include <ogr_spatialref.h>
+#include <ogrsf_frmts.h>
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
@@ -222,6 +224,35 @@ TEST_F(PostOutputs, BadInputIsRefusedBeforeAnythingIsWritten) {
               "--deposit: " + (dir_ / "none.shp").string() +
                   ": no such file (expected a vector file OGR reads (GeoJSON, GeoPackage, "
                   "Shapefile with its .prj, KML, ...))");
+    // A deposit file without a polygon, and a trimline without a CRS whose coordinates are
+    // longitude and latitude (taken as the case CRS, they lie nowhere near the case).
+    std::ofstream(dir_ / "empty.geojson") << R"({"type": "FeatureCollection", "features": []})";
+    EXPECT_EQ(error({out, {}, dir_ / "empty.geojson", std::nullopt, false}),
+              "--deposit: " + (dir_ / "empty.geojson").string() +
+                  ": has no polygons (expected Polygon or MultiPolygon features)");
+    {
+        // A Shapefile without its .prj, in longitude and latitude.
+        GDALAllRegister();
+        GDALDriver* shp = GetGDALDriverManager()->GetDriverByName("ESRI Shapefile");
+        ASSERT_NE(shp, nullptr);
+        GDALDataset* ds = shp->Create((dir_ / "nocrs.shp").c_str(), 0, 0, 0, GDT_Unknown, nullptr);
+        ASSERT_NE(ds, nullptr);
+        OGRLayer* layer = ds->CreateLayer("trimline", nullptr, wkbLineString, nullptr);
+        OGRFeature* f = OGRFeature::CreateFeature(layer->GetLayerDefn());
+        OGRLineString line;
+        line.addPoint(12.33, 46.27);
+        line.addPoint(12.35, 46.28);
+        f->SetGeometry(&line);
+        ASSERT_EQ(layer->CreateFeature(f), OGRERR_NONE);
+        OGRFeature::DestroyFeature(f);
+        GDALClose(GDALDataset::ToHandle(ds));
+    }
+    const std::string far = error({out, dir_ / "nocrs.shp", {}, std::nullopt, false});
+    EXPECT_EQ(far.rfind("--trimline: " + (dir_ / "nocrs.shp").string() +
+                            ": no vertex lies over the case's area",
+                        0),
+              0u)
+        << far;
     EXPECT_FALSE(fs::exists(out / "post"));
 }
 
