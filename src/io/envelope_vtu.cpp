@@ -28,6 +28,7 @@
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/vtk_messages.hpp"
+#include "io/vtu_reader.hpp"
 
 namespace frana::io {
 
@@ -164,25 +165,8 @@ vtkSmartPointer<vtkUnstructuredGrid> make_grid(const EnvelopeData& d) {
     return grid;
 }
 
-std::vector<real> values_of(vtkDataArray* array) {
-    const vtkIdType tuples = array->GetNumberOfTuples();
-    const int components = array->GetNumberOfComponents();
-    std::vector<real> values(static_cast<std::size_t>(tuples * components));
-    std::size_t i = 0;
-    for (vtkIdType t = 0; t < tuples; ++t)
-        for (int c = 0; c < components; ++c) values[i++] = array->GetComponent(t, c);
-    return values;
-}
-
-std::map<std::string, std::vector<real>> arrays_of(vtkFieldData* data) {
-    std::map<std::string, std::vector<real>> arrays;
-    for (int a = 0; a < data->GetNumberOfArrays(); ++a) {
-        vtkDataArray* array = data->GetArray(a);
-        if (array != nullptr && array->GetName() != nullptr)
-            arrays.emplace(array->GetName(), values_of(array));
-    }
-    return arrays;
-}
+using detail::arrays_of;
+using detail::values_of;
 
 } // namespace
 
@@ -213,28 +197,7 @@ void write_envelope_vtu(const fs::path& file, const EnvelopeData& data) {
 }
 
 EnvelopeVtuContents read_envelope_vtu(const fs::path& file) {
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec))
-        throw InputError(fmt::format("{}: cannot read (no such file)", file.string()));
-    VtkMessages messages;
-    vtkNew<vtkXMLUnstructuredGridReader> reader;
-    messages.watch(reader);
-    messages.watch(reader->GetExecutive());
-    reader->SetReaderErrorObserver(messages.callback());
-    reader->SetParserErrorObserver(messages.callback());
-    reader->SetFileName(file.c_str());
-    try {
-        reader->Update();
-    } catch (const std::exception& e) {
-        throw InputError(
-            fmt::format("{}: cannot read as a VTK unstructured grid (corrupt data: {})",
-                        file.string(), e.what()));
-    }
-    vtkUnstructuredGrid* grid = reader->GetOutput();
-    if (messages.has_error() || reader->GetErrorCode() != vtkErrorCode::NoError || grid == nullptr)
-        throw InputError(fmt::format(
-            "{}: cannot read as a VTK unstructured grid ({})", file.string(),
-            messages.has_error() ? messages.error() : error_code_text(reader->GetErrorCode())));
+    const vtkSmartPointer<vtkUnstructuredGrid> grid = detail::read_unstructured_grid(file);
     EnvelopeVtuContents out;
     const vtkIdType points = grid->GetNumberOfPoints();
     if (points > 0) {

@@ -37,6 +37,7 @@
 #include "core/log.hpp"
 #include "io/atomic_file.hpp"
 #include "io/vtk_messages.hpp"
+#include "io/vtu_reader.hpp"
 
 namespace frana::io {
 
@@ -263,25 +264,8 @@ std::string read_whole_file(const fs::path& file) {
 
 // --- reading a .vtu ----------------------------------------------------------------------------
 
-std::vector<real> values_of(vtkDataArray* array) {
-    const vtkIdType tuples = array->GetNumberOfTuples();
-    const int components = array->GetNumberOfComponents();
-    std::vector<real> values(static_cast<std::size_t>(tuples * components));
-    std::size_t i = 0;
-    for (vtkIdType t = 0; t < tuples; ++t)
-        for (int c = 0; c < components; ++c) values[i++] = array->GetComponent(t, c);
-    return values;
-}
-
-std::map<std::string, std::vector<real>> arrays_of(vtkDataSetAttributes* data) {
-    std::map<std::string, std::vector<real>> arrays;
-    for (int a = 0; a < data->GetNumberOfArrays(); ++a) {
-        vtkDataArray* array = data->GetArray(a);
-        if (array != nullptr && array->GetName() != nullptr)
-            arrays.emplace(array->GetName(), values_of(array));
-    }
-    return arrays;
-}
+using detail::arrays_of;
+using detail::values_of;
 
 /// Checks that the array `name` exists with `components` components and `tuples` tuples.
 const std::vector<real>& required(const std::map<std::string, std::vector<real>>& arrays,
@@ -430,30 +414,7 @@ std::vector<PvdEntry> read_pvd(const fs::path& pvd_file) {
 }
 
 VtuContents read_vtu(const fs::path& file) {
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec))
-        throw InputError(fmt::format("{}: cannot read (no such file)", file.string()));
-
-    VtkMessages messages;
-    vtkNew<vtkXMLUnstructuredGridReader> reader;
-    messages.watch(reader);
-    messages.watch(reader->GetExecutive());
-    reader->SetReaderErrorObserver(messages.callback());
-    reader->SetParserErrorObserver(messages.callback());
-    reader->SetFileName(file.c_str());
-    try {
-        reader->Update();
-    } catch (const std::exception& e) {
-        // Corrupt block headers can make VTK size a buffer from garbage (std::length_error).
-        throw InputError(
-            fmt::format("{}: cannot read as a VTK unstructured grid (corrupt data: {})",
-                        file.string(), e.what()));
-    }
-    vtkUnstructuredGrid* grid = reader->GetOutput();
-    if (messages.has_error() || reader->GetErrorCode() != vtkErrorCode::NoError || grid == nullptr)
-        throw InputError(fmt::format(
-            "{}: cannot read as a VTK unstructured grid ({})", file.string(),
-            messages.has_error() ? messages.error() : error_code_text(reader->GetErrorCode())));
+    const vtkSmartPointer<vtkUnstructuredGrid> grid = detail::read_unstructured_grid(file);
 
     VtuContents out;
     const vtkIdType points = grid->GetNumberOfPoints();
