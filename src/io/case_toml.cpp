@@ -350,7 +350,7 @@ model::OutputSpec read_output(const Table& t) {
 model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
     t.allow_only({"spacing", "alpha", "picard_tol", "picard_max", "N", "N_slip", "penalty",
                   "basal_convection", "scheme", "solver", "remesh_beta", "sliver_fraction", "r_min",
-                  "r_max", "tessellation_margin", "stabilisation"});
+                  "r_max", "volume_control", "tessellation_margin", "stabilisation"});
     model::NumericsSpec num;
     // Left at 0 when absent: [gis] or [resolution] may give it (settled in read_case).
     t.read("spacing", positive, num.spacing);
@@ -375,6 +375,7 @@ model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
     t.read("sliver_fraction", {.lo = 0, .hi = 0.5, .hi_open = true}, num.sliver_fraction);
     t.read("r_min", {.lo = 0, .hi = 1, .lo_open = true, .hi_open = true}, num.r_min);
     t.read("r_max", {.lo = 1, .lo_open = true}, num.r_max);
+    t.read("volume_control", num.volume_control);
     t.read("tessellation_margin", {.lo = 1}, num.tessellation_margin);
     if (num.r_max <= num.r_min)
         t.fail("r_max", fmt::format("{} is not above numerics.r_min = {}", num.r_max, num.r_min),

@@ -1,6 +1,7 @@
 #include "mesh/add_remove.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "core/PointGrid.hpp"
@@ -42,21 +43,25 @@ std::vector<model::NodeInit> nodes_to_add(const model::ParticleCloud& cloud, con
     struct Candidate {
         real longest2;
         index_t tet;
+        bool surface;
     };
+    const bool any_quota = std::any_of(p.surface_quota.begin(), p.surface_quota.end(),
+                                       [](index_t q) { return q > 0; });
     std::vector<Candidate> candidates;
     for (index_t e : mesh.kept) {
         const Tet& t = mesh.tets[e];
         if (std::all_of(t.begin(), t.end(), [&](index_t v) { return cloud.is_fixed(v); })) continue;
-        // Not in tets on the free surface: a node added there fills the surface's concave
-        // spots at the next tessellation (the alpha shape of the denser set keeps more of
-        // them) and adds volume that no particle brought; measured in the dam break at L/25:
-        // +10 % by T = 3, against +0.7 % when only tets off the surface are refined.
-        if (std::any_of(t.begin(), t.end(),
-                        [&](index_t v) { return cloud.has(v, model::NodeFlag::free_surface); }))
-            continue;
+        // Tets on the free surface only within the quota: a node added there fills the
+        // surface's concave spots at the next tessellation (the alpha shape of the denser set
+        // keeps more of them) and adds volume that no particle brought; measured in the dam
+        // break at L/25: +14 % by T = 3 when every such tet is refined.
+        const bool surface = std::any_of(t.begin(), t.end(), [&](index_t v) {
+            return cloud.has(v, model::NodeFlag::free_surface);
+        });
+        if (surface && !any_quota) continue;
         const auto l = squared_edges(x[t[0]], x[t[1]], x[t[2]], x[t[3]]);
         const real longest2 = *std::max_element(l.begin(), l.end());
-        if (longest2 > long2) candidates.push_back({longest2, e});
+        if (longest2 > long2) candidates.push_back({longest2, e, surface});
     }
     std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
         return a.longest2 > b.longest2 || (a.longest2 == b.longest2 && a.tet < b.tet);
@@ -65,6 +70,7 @@ std::vector<model::NodeInit> nodes_to_add(const model::ParticleCloud& cloud, con
     std::vector<model::NodeInit> out;
     PointGrid added(p.spacing);
     const auto mat = cloud.material();
+    std::vector<index_t> quota = p.surface_quota;
     for (const Candidate& c : candidates) {
         const Tet& t = mesh.tets[c.tet];
         model::NodeInit node;
@@ -80,11 +86,36 @@ std::vector<model::NodeInit> nodes_to_add(const model::ParticleCloud& cloud, con
         node.material = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) {
                             return a.second < b.second;
                         })->first;
+        if (c.surface) {
+            const auto m = static_cast<std::size_t>(node.material);
+            if (m >= quota.size() || quota[m] <= 0) continue;
+            --quota[m];
+        }
         node.volume = std::abs(signed_volume(x[t[0]], x[t[1]], x[t[2]], x[t[3]])) / 4;
         added.insert(node.position, static_cast<index_t>(out.size()));
         out.push_back(node);
     }
     return out;
+}
+
+std::vector<index_t> surface_quota(const model::ParticleCloud& cloud, std::span<const real> volumes,
+                                   std::span<const real> reference) {
+    const std::size_t nmat = std::min(volumes.size(), reference.size());
+    std::vector<index_t> active(nmat, 0), flying(nmat, 0), quota(volumes.size(), 0);
+    for (index_t i = 0; i < cloud.size(); ++i) {
+        if (cloud.is_fixed(i)) continue;
+        const auto m = static_cast<std::size_t>(cloud.material()[i]);
+        if (m >= nmat) continue;
+        if (cloud.has(i, model::NodeFlag::active)) ++active[m];
+        if (cloud.has(i, model::NodeFlag::isolated)) ++flying[m];
+    }
+    for (std::size_t m = 0; m < nmat; ++m) {
+        if (active[m] == 0 || volumes[m] <= 0) continue;
+        const real per_node = volumes[m] / static_cast<real>(active[m]);
+        const real missing = reference[m] - volumes[m] - static_cast<real>(flying[m]) * per_node;
+        if (missing >= per_node) quota[m] = static_cast<index_t>(std::floor(missing / per_node));
+    }
+    return quota;
 }
 
 AddRemoveCounts add_remove_particles(model::ParticleCloud& cloud, const TetMesh& mesh,

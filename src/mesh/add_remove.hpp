@@ -1,6 +1,9 @@
 #pragma once
 // Adding and removing particles (seed 4.6.4) to keep the node density near the target spacing
 // as the flow compresses and stretches the cloud. Both act on the tessellation of the step.
+#include <span>
+#include <vector>
+
 #include "mesh/TetMesh.hpp"
 #include "model/ParticleCloud.hpp"
 #include "model/Wall.hpp"
@@ -11,6 +14,9 @@ struct AddRemoveParams {
     real spacing = 0; ///< target node spacing h (the case's), m
     real r_min = 0.4; ///< remove a moving node closer than r_min h to another node
     real r_max = 2.0; ///< add a node in a kept tet with an edge longer than r_max h
+    /// Per material id: how many nodes may be added in tets with a free-surface node (empty:
+    /// none). The volume control of the simulation sets it from each material's volume deficit.
+    std::vector<index_t> surface_quota;
 };
 
 struct AddRemoveCounts {
@@ -28,10 +34,19 @@ struct AddRemoveCounts {
 /// node and an edge longer than r_max h, unless the centroid is inside a solid or within h of
 /// a node already added (longest tets first). Velocity and pressure are the P1 interpolation at the
 /// centroid; the material is the most common among the tet's moving nodes (lowest id on a tie).
+/// Tets with a free-surface node qualify too, up to `surface_quota` of their material.
 [[nodiscard]] std::vector<model::NodeInit> nodes_to_add(const model::ParticleCloud& cloud,
                                                         const TetMesh& mesh,
                                                         const model::Solids& solids,
                                                         const AddRemoveParams& p);
+
+/// The volume control (docs/solver-notes.md, "Volume control"): per material id, how many
+/// nodes the refinement may add in tets on the free surface for the material's mesh volume
+/// `volumes` (its flying nodes counted at its mean volume per active node) to return to
+/// `reference`: the whole number of nodes' volumes missing, zero where none is.
+[[nodiscard]] std::vector<index_t> surface_quota(const model::ParticleCloud& cloud,
+                                                 std::span<const real> volumes,
+                                                 std::span<const real> reference);
 
 /// Applies both to the cloud. The mesh no longer matches the cloud afterwards: re-tessellate.
 AddRemoveCounts add_remove_particles(model::ParticleCloud& cloud, const TetMesh& mesh,

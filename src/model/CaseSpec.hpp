@@ -56,10 +56,13 @@ struct NumericsSpec {
     /// measurements behind the default.
     real stabilisation = 10.0;
     std::string solver = "auto";
-    real remesh_beta = 0;         ///< remesh when mesh distortion beta > this; 0 = every step
-    real sliver_fraction = 1e-3;  ///< drop tets with volume < this * mean tet volume
-    real r_min = 0.4;             ///< remove a node closer than r_min h to another node
-    real r_max = 2.0;             ///< add a node in kept tets with an edge longer than r_max h
+    real remesh_beta = 0;        ///< remesh when mesh distortion beta > this; 0 = every step
+    real sliver_fraction = 1e-3; ///< drop tets with volume < this * mean tet volume
+    real r_min = 0.4;            ///< remove a node closer than r_min h to another node
+    real r_max = 2.0;            ///< add a node in kept tets with an edge longer than r_max h
+    /// Refine tets on the free surface where a material's mesh volume falls short of its
+    /// volume at t = 0 (docs/solver-notes.md, "Volume control").
+    bool volume_control = true;
     real tessellation_margin = 3; ///< fixed nodes farther than this many h from the moving
                                   ///< nodes' box are not tessellated (seed 7.1)
 };

@@ -258,7 +258,7 @@ RunSummary Simulation::run() {
     solve::FractionalStep scheme(fractional_step_params(spec_), materials, spec_.walls,
                                  spec_.basal);
     ProbeSet probes(spec_);
-    mesh::AddRemoveParams add_remove{h, spec_.numerics.r_min, spec_.numerics.r_max};
+    mesh::AddRemoveParams add_remove{h, spec_.numerics.r_min, spec_.numerics.r_max, {}};
 
     std::string steps_header =
         "step,time,dt,picard,picard_change,momentum_iterations,pressure_iterations,nodes,"
@@ -505,6 +505,9 @@ RunSummary Simulation::run() {
             const auto volumes = mesh::kept_volume_by_material(*mesh, cloud_, nmat);
             const real volume_moved = mesh::kept_volume(*mesh, cloud_.position());
             const index_t isolated = cloud_.count(model::NodeFlag::isolated);
+            if (spec_.numerics.volume_control)
+                add_remove.surface_quota =
+                    mesh::surface_quota(cloud_, volumes, summary.volume_start);
             const auto counts = mesh::add_remove_particles(cloud_, *mesh, solids_, add_remove);
             remesh = counts.added > 0 || counts.removed > 0;
             // Removal compacts the cloud: the envelope finds its basal nodes again.

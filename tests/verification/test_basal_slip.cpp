@@ -381,8 +381,11 @@ TEST(Chute45Nightly, RunoutGrowsWithTheSlipLength) {
         auto run = run_case(write_case(name, t), name, 0.8);
         real front = -1e9;
         const auto& c = run.cloud();
+        // The flow's front, as the front probe takes it: flying (isolated) nodes ahead of the
+        // sheet are spray, not runout.
         for (index_t i = 0; i < c.size(); ++i)
-            if (!c.is_fixed(i)) front = std::max(front, c.position()[i].x());
+            if (!c.is_fixed(i) && !c.has(i, frana::model::NodeFlag::isolated))
+                front = std::max(front, c.position()[i].x());
         std::printf("chute45 h_slip = %.2f m: front %.3f m, volume %+.1f %%\n", hs, front,
                     100 * run.volume_change());
         EXPECT_GT(front, previous);

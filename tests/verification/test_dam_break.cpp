@@ -159,11 +159,11 @@ TEST_F(DamBreak, SurgeFrontIsBehindRittersAndAdvances) {
     }
 }
 
-// Not met at dt = 5e-4 (docs/solver-notes.md): the kept volume changes by -1.2 % to -2.2 % by
-// T = 3 (runs differ with the threads' summation order); the thin surge, whose nodes are all
-// on the free surface and carry no continuity equation, loses it. The error is first order in
-// dt: DamBreakHalfStepNightly holds the bound at dt = 2.5e-4.
-TEST_F(DamBreak, DISABLED_VolumeWithinTwoPercentUpToT3) {
+// The volume bound of issue 3 at the case's own step, dt = 5e-4. The solver loses 1.3-2.1 %
+// by T = 3 here (first order in dt: the thin surge's nodes are on the free surface and carry
+// no continuity equation); the volume control's surface refinement gives it back (measured:
+// 0.47 % at worst, +0.05 % at the end; without it 2.2 % and -2.1 %; docs/solver-notes.md).
+TEST_F(DamBreak, VolumeWithinTwoPercentUpToT3) {
     const auto& summary = run();
     const real worst = worst_volume_change(out() / "probes.csv");
     std::printf("largest volume change up to T = 3: %.2f %%\n", 100 * worst);

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
 #include "fixtures.hpp"
 #include "mesh/add_remove.hpp"
 #include "mesh/boundary.hpp"
@@ -102,9 +106,15 @@ TEST(AddRemove, NewNodeInterpolatesVelocityAndPressure) {
     }
     fm::Mesher mesher(ft::mesher_params(h, 100.0));
     const fm::TetMesh& mesh = mesher.remesh(cloud, fmo::Solids{});
-    // All four nodes are on the free surface, where nothing is added; here they are taken
-    // as interior nodes of a larger body.
+    // All four nodes are on the free surface, where nothing is added without a quota; below
+    // they are taken as interior nodes of a larger body.
     EXPECT_TRUE(fm::nodes_to_add(cloud, mesh, fmo::Solids{}, params()).empty());
+    // On the surface it takes a quota for the tet's material (0: three of its four nodes).
+    auto quota = params();
+    quota.surface_quota = {0, 1};
+    EXPECT_TRUE(fm::nodes_to_add(cloud, mesh, fmo::Solids{}, quota).empty());
+    quota.surface_quota = {1, 0};
+    EXPECT_EQ(fm::nodes_to_add(cloud, mesh, fmo::Solids{}, quota).size(), 1U);
     for (index_t k = 0; k < 4; ++k) cloud.set(k, fmo::NodeFlag::free_surface, false);
     const auto add = fm::nodes_to_add(cloud, mesh, fmo::Solids{}, params());
     ASSERT_EQ(add.size(), 1U);
@@ -125,4 +135,99 @@ TEST(AddRemove, NodeTooCloseToAWallNodeIsRemovedNotTheWallNode) {
     EXPECT_EQ(remove[wall], 0);
     EXPECT_EQ(remove[0], 1);
     EXPECT_EQ(std::count(remove.begin(), remove.end(), 1), 1);
+}
+
+TEST(AddRemove, SurfaceQuotaIsTheMissingVolumeInWholeNodes) {
+    // A cube of 11^3 nodes: its kept volume is L^3 over 1331 active nodes. A reference 10 %
+    // larger misses 0.1 L^3, that is floor(133.1) = 133 nodes' volumes; five flying nodes of
+    // the material count for five of them. A material at or above its reference gets none.
+    auto cloud = ft::cube_cloud(L, h);
+    fm::Mesher mesher(ft::mesher_params(h));
+    const auto& mesh = mesher.remesh(cloud, fmo::Solids{});
+    const auto volumes = fm::kept_volume_by_material(mesh, cloud, 1);
+    ASSERT_NEAR(volumes[0], L * L * L, 1e-12);
+    const index_t active = cloud.count(fmo::NodeFlag::active);
+    ASSERT_EQ(active, 1331);
+    EXPECT_EQ(fm::surface_quota(cloud, volumes, std::vector<real>{1.1 * volumes[0]})[0], 133);
+    EXPECT_EQ(fm::surface_quota(cloud, volumes, std::vector<real>{volumes[0]})[0], 0);
+    EXPECT_EQ(fm::surface_quota(cloud, volumes, std::vector<real>{0.5 * volumes[0]})[0], 0);
+    for (int k = 0; k < 5; ++k) {
+        fmo::NodeInit n;
+        n.position = Vec3(2 * L + k, 0, 0);
+        n.material = 0;
+        cloud.set(cloud.add(n), fmo::NodeFlag::isolated, true);
+    }
+    EXPECT_EQ(fm::surface_quota(cloud, volumes, std::vector<real>{1.1 * volumes[0]})[0], 128);
+}
+
+TEST(AddRemove, StretchingSheetIsRefinedWithinItsQuota) {
+    // A sheet three nodes thick (jittered by 0.05 h) stretched along x and y by 7 % per round
+    // for ten rounds (to 1.97 times its size) at the thickness it had, refined after each:
+    // every tet but a few has a free-surface node, so without a quota almost nothing is
+    // added, the nodes drift apart and the alpha shape drops the stretched tets. With the
+    // quota of the sheet's volume at that size, the surface refinement adds nodes, never more
+    // than the quota allows, and the sheet keeps more than twice the volume it keeps without.
+    // (Centroids of tets that span two layers land between them: a prescribed stretching
+    // outruns the refinement; in a flow the solver moves the new nodes apart.)
+    constexpr real W = 1.0, f = 1.07;
+    constexpr int rounds = 10;
+    fmo::ParticleCloud sheet;
+    const int n = static_cast<int>(std::lround(W / h));
+    for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j)
+            for (int k = 0; k <= 2; ++k) {
+                // A fixed pseudo-random jitter: the cubic lattice is all cospherical quads.
+                const auto wiggle = [&](int a) {
+                    return 0.05 * h *
+                           std::sin(12.9898 * (i + 1) + 78.233 * (j + 1) + 37.719 * (k + 1) + a);
+                };
+                fmo::NodeInit node;
+                node.material = 0;
+                node.position =
+                    Vec3(i * h + wiggle(0), j * h + wiggle(1), k * h + (k == 1 ? wiggle(2) : 0));
+                sheet.add(node);
+            }
+    struct Result {
+        real volume = 0;                     ///< kept volume over the sheet's at its final size
+        index_t added = 0;                   ///< nodes added over the rounds
+        index_t in_surface_tets_allowed = 0; ///< the sum of the quotas
+    };
+    const auto stretch = [&](bool quota) {
+        auto cloud = sheet;
+        fm::Mesher mesher(ft::mesher_params(h));
+        real area = W * W;
+        Result result;
+        for (int r = 0; r < rounds; ++r) {
+            for (index_t i = 0; i < cloud.size(); ++i) {
+                cloud.position()[i].x() *= f;
+                cloud.position()[i].y() *= f;
+            }
+            area *= f * f;
+            const auto& m = mesher.remesh(cloud, fmo::Solids{});
+            auto p = params();
+            if (quota)
+                p.surface_quota = fm::surface_quota(cloud, fm::kept_volume_by_material(m, cloud, 1),
+                                                    std::vector<real>{area * 2 * h});
+            const index_t allowed = p.surface_quota.empty() ? 0 : p.surface_quota[0];
+            const auto interior =
+                static_cast<index_t>(fm::nodes_to_add(cloud, m, fmo::Solids{}, params()).size());
+            const index_t added = fm::add_remove_particles(cloud, m, fmo::Solids{}, p).added;
+            EXPECT_LE(added, interior + allowed) << "round " << r;
+            result.added += added;
+            result.in_surface_tets_allowed += allowed;
+        }
+        result.volume =
+            fm::kept_volume(mesher.remesh(cloud, fmo::Solids{}), cloud.position()) / (area * 2 * h);
+        return result;
+    };
+    const Result without = stretch(false), with = stretch(true);
+    std::printf("stretching sheet: kept volume %.4f of the sheet's without the quota (%lld nodes "
+                "added), %.4f with it (%lld added, quotas %lld)\n",
+                without.volume, static_cast<long long>(without.added), with.volume,
+                static_cast<long long>(with.added),
+                static_cast<long long>(with.in_surface_tets_allowed));
+    EXPECT_LT(without.added, 10);
+    EXPECT_GT(with.added, 10 * without.added);
+    EXPECT_GT(with.volume, 2 * without.volume);
+    EXPECT_LT(with.volume, 1.0 + 0.01);
 }
