@@ -56,7 +56,12 @@ set_tests_properties(cli.resolution PROPERTIES LABELS unit)
 add_test(NAME cli.restart
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/restart.sh $<TARGET_FILE:frana>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/output/cli_restart)
-set_tests_properties(cli.restart PROPERTIES LABELS unit TIMEOUT 300)
+# About 30 s in Release; a dozen runs of the case, about 15 times slower under the sanitizers.
+if(FRANA_SANITIZE)
+  set_tests_properties(cli.restart PROPERTIES LABELS unit TIMEOUT 1500)
+else()
+  set_tests_properties(cli.restart PROPERTIES LABELS unit TIMEOUT 300)
+endif()
 
 # Fuzzing (tests/fuzz): libFuzzer harnesses built with clang in a folder of their own; a few
 # seconds per harness in the normal suite, ten minutes each in `nightly`. Skipped (exit 77)
