@@ -48,7 +48,7 @@ asan: deps
 	  -DFRANA_BUILD_BENCH=OFF -DFRANA_WERROR=$(WERROR) >/dev/null
 	@cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=fast_unwind_on_malloc=0 \
-	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp:print_suppressions=0 \
 	  ctest -L unit --output-on-failure -j $(JOBS)
 
 format:
