@@ -61,8 +61,9 @@ struct NumericsSpec {
     real r_min = 0.4;            ///< remove a node closer than r_min h to another node
     real r_max = 2.0;            ///< add a node in kept tets with an edge longer than r_max h
     /// Refine tets on the free surface where a material's mesh volume falls short of its
-    /// volume at t = 0 (docs/solver-notes.md, "Volume control").
-    bool volume_control = true;
+    /// volume at t = 0 (docs/solver-notes.md, "Volume control"). Off by default until its
+    /// effect on the Lobovsky surge is understood.
+    bool volume_control = false;
     real tessellation_margin = 3; ///< fixed nodes farther than this many h from the moving
                                   ///< nodes' box are not tessellated (seed 7.1)
 };
