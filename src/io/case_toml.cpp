@@ -544,6 +544,11 @@ model::Wall read_wall(const Table& t, const std::filesystem::path& folder) {
     }
     t.read("slip", w.slip);
     t.read("velocity", w.velocity);
+    if (w.slip && w.velocity != Vec3::Zero())
+        t.fail("slip",
+               "a free-slip wall cannot carry a velocity (its nodes take the flow's "
+               "tangential velocity)",
+               "slip = false for a moving wall, or no velocity");
     return w;
 }
 

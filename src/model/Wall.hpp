@@ -44,7 +44,7 @@ struct MeshWall {
 
 struct Wall {
     std::variant<BoxWall, PlaneWall, MeshWall> geometry;
-    bool slip = false;            ///< free slip instead of no-slip
+    bool slip = false; ///< free slip (v.n = 0, no tangential traction) instead of no-slip
     Vec3 velocity = Vec3::Zero(); ///< prescribed velocity of a moving wall
 };
 

@@ -206,11 +206,6 @@ Simulation::Simulation(model::CaseSpec spec, model::ParticleCloud cloud, model::
     if (spec_.numerics.scheme == "monolithic")
         throw_input_error(spec_.file.string(), "numerics.scheme", "\"monolithic\" is not available",
                           "\"fractional_step\" (or \"fractional_step_seed\")");
-    for (std::size_t k = 0; k < spec_.walls.size(); ++k)
-        if (spec_.walls[k].slip)
-            throw_input_error(spec_.file.string(), fmt::format("wall[{}].slip", k + 1),
-                              "free-slip walls are not available yet",
-                              "slip = false (no-slip), or a [[basal]] surface with a slip law");
     if (spec_.numerics.solver != "auto") {
         const auto names = solve::linear_solver_names();
         if (std::find(names.begin(), names.end(), spec_.numerics.solver) == names.end())

@@ -184,7 +184,7 @@ void FractionalStep::carry_state_to_new_nodes(const model::ParticleCloud& cloud)
                         p_[eq] = carry_sum_[eq] / carry_count_[eq];
                         known_[eq] = 1;
                         const index_t node = dofs_.node(eq);
-                        if (cloud.has(node, model::NodeFlag::basal)) {
+                        if (cloud.has(node, model::NodeFlag::basal) || on_slip_wall(cloud, node)) {
                             const Vec3& normal = cloud.normal()[node];
                             Vec3 v(carry_velocity_[0][eq], carry_velocity_[1][eq],
                                    carry_velocity_[2][eq]);
@@ -202,6 +202,18 @@ void FractionalStep::carry_state_to_new_nodes(const model::ParticleCloud& cloud)
     }
 }
 
+bool FractionalStep::on_slip_wall(const model::ParticleCloud& cloud, index_t node) const {
+    if (!cloud.has(node, model::NodeFlag::wall)) return false;
+    const index_t w = cloud.boundary()[node];
+    if (w < 0 || w >= static_cast<index_t>(walls_.size())) return false;
+    const model::Wall& wall = walls_[static_cast<std::size_t>(w)];
+    if (!wall.slip) return false;
+    if (!std::holds_alternative<model::BoxWall>(wall.geometry)) return true;
+    // A box's face node has an axis for its normal; an edge or corner node the sum of two or
+    // three.
+    return cloud.normal()[node].cwiseAbs().maxCoeff() > 1 - 1e-9;
+}
+
 void FractionalStep::classify_basal_nodes(const model::ParticleCloud& cloud, real h) {
     const index_t n = dofs_.size();
     basal_.clear();
@@ -209,6 +221,20 @@ void FractionalStep::classify_basal_nodes(const model::ParticleCloud& cloud, rea
     const auto mat = cloud.material();
     for (index_t eq = 0; eq < n; ++eq) {
         const index_t node = dofs_.node(eq);
+        if (on_slip_wall(cloud, node)) {
+            // Free slip: only v.n = 0 (the penalty block of update_slip_blocks), no law. A wall
+            // node's tributary area is not kept: that of a lattice cell of the spacing, which
+            // only scales the penalty.
+            BasalNode b;
+            b.eq = eq;
+            b.n = cloud.normal()[node];
+            b.area = h * h;
+            b.wall = true;
+            dirichlet_[eq] = 0;
+            basal_slot_[eq] = static_cast<index_t>(basal_.size());
+            basal_.push_back(b);
+            continue;
+        }
         if (!cloud.has(node, model::NodeFlag::basal)) continue;
         const auto surface = static_cast<std::size_t>(cloud.boundary()[node]);
         // No-slip if any material over the node has h_slip = 0 (or none slides over it).
@@ -267,6 +293,7 @@ void FractionalStep::update_slip_blocks() {
             g.diagonal() = loads_[k].gradient_diagonal;
             gradient += vol * g;
             volume += vol;
+            if (node.wall) continue;
             for (index_t material : tet_material_[k]) {
                 if (material < 0) continue;
                 const Slip& law = slip_[node.surface][material];
@@ -277,10 +304,14 @@ void FractionalStep::update_slip_blocks() {
                 ++pairs;
             }
         }
-        viscous /= pairs;
-        tan_phi /= pairs;
         node.convection =
             params_.basal_convection && volume > 0 ? Vec3(gradient * v / volume) : Vec3::Zero();
+        if (node.wall) {
+            node.block = node.area * penalty * nn;
+            return;
+        }
+        viscous /= pairs;
+        tan_phi /= pairs;
         // p+ tan(phi_b) (1 - exp(-N_s u)) / u, whose limit at u -> 0 is p+ tan(phi_b) N_s.
         const real x = ns * u;
         const real threshold = x > 1e-12 ? -std::expm1(-x) / u : ns;
@@ -678,8 +709,9 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
         [&](const tbb::blocked_range<index_t>& r, Pushed count) {
             for (index_t node = r.begin(); node != r.end(); ++node) {
                 if (cloud.is_fixed(node)) {
-                    // A basal node the flow has left keeps no velocity (Eulerian: nothing there).
-                    if (cloud.has(node, model::NodeFlag::basal) &&
+                    // A basal or free-slip wall node the flow has left keeps no velocity
+                    // (Eulerian: nothing there).
+                    if ((cloud.has(node, model::NodeFlag::basal) || on_slip_wall(cloud, node)) &&
                         dofs_.equation(node) == invalid_index)
                         cloud.velocity()[node].setZero();
                     continue;

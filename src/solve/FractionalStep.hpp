@@ -155,16 +155,21 @@ private:
     /// An active basal node of the step with slip.
     struct BasalNode {
         index_t eq = 0;
-        Vec3 n;        ///< unit normal, to the flow
-        real area = 0; ///< tributary area
-        index_t surface = 0;
+        Vec3 n;              ///< unit normal, to the flow
+        real area = 0;       ///< tributary area
+        index_t surface = 0; ///< its sliding surface; unused on a free-slip wall
+        bool wall = false;   ///< a node of a free-slip wall: no tangential traction
         Eigen::Matrix3d block = Eigen::Matrix3d::Zero(); ///< K_slip of the iteration
         Vec3 convection = Vec3::Zero(); ///< (grad v) v of the iterate: K_c v per unit mass
     };
 
     void carry_state_to_new_nodes(const model::ParticleCloud& cloud);
-    /// Classifies the step's basal nodes: slipping ones get a BasalNode, no-slip ones are
-    /// Dirichlet (velocity 0).
+    /// True for a node of a free-slip wall that slips: one on a face, not on an edge or a
+    /// corner of a box (where two faces' v.n = 0 leave only the edge's direction; those nodes
+    /// are held, as on a no-slip wall).
+    [[nodiscard]] bool on_slip_wall(const model::ParticleCloud& cloud, index_t node) const;
+    /// Classifies the step's basal and free-slip wall nodes: slipping ones get a BasalNode,
+    /// no-slip ones are Dirichlet (velocity 0).
     void classify_basal_nodes(const model::ParticleCloud& cloud, real h);
     /// K_slip of every slipping basal node from the iterate (v_iter_, p_, tet_).
     void update_slip_blocks();

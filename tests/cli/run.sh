@@ -69,7 +69,8 @@ check "unknown solver: one line" [ "$(wc -l < "$out/bad_solver.log")" -eq 1 ]
 check "unknown solver names file and key" grep -q "bad_solver.toml: numerics.solver" "$out/bad_solver.log"
 check "unknown solver writes nothing" [ ! -e "$out/bad_solver" ]
 
-# A free-slip wall is not available yet: refused the same way, before any output.
+# A free-slip wall that carries a velocity (the Couette lid): refused the same way, before any
+# output.
 sed 's/^\[\[wall\]\]   # the lid/[[wall]]   # the lid\nslip = true/' "$source/cases/lab/couette/case.toml" \
   > "$out/slip_wall.toml"
 "$frana" run "$out/slip_wall.toml" -o "$out/slip_wall" > "$out/slip_wall.log" 2>&1
