@@ -17,8 +17,8 @@ namespace frana::mesh {
 struct MesherParams {
     AlphaShapeParams alpha_shape;
     real spacing = 0;             ///< the case's node spacing h, m
-    real tessellation_margin = 3; ///< in h: fixed nodes beyond the moving nodes' box + margin
-                                  ///< are left out of the tessellation (seed 7.1)
+    real tessellation_margin = 3; ///< in h: fixed nodes farther than about this from every
+                                  ///< moving node are left out of the tessellation (seed 7.1)
     int threads = 1;
     /// Keep the tets' qualities at each remesh so that distortion() can be measured; only
     /// needed when the remesh is triggered by distortion (remesh_beta > 0).
@@ -53,7 +53,7 @@ public:
     [[nodiscard]] const MesherParams& params() const { return params_; }
 
     /// Indices of the nodes the tessellation takes: all moving nodes, and the fixed nodes
-    /// within the margin of the moving nodes' bounding box.
+    /// near them (all within the margin, none beyond 2 sqrt(3) margins), in index order.
     [[nodiscard]] std::vector<index_t> tessellation_nodes(const model::ParticleCloud& cloud) const;
 
 private:
