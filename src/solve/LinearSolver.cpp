@@ -106,7 +106,12 @@ private:
 template <typename Preconditioner>
 class EigenCg final : public LinearSolver {
 public:
-    explicit EigenCg(std::string_view name) : name_(name) {}
+    // Single-threaded Eigen products: all of frana's parallelism is TBB's. Eigen's OpenMP
+    // sparse mat-vec (row-major, Lower | Upper) runs a pool of its own beside TBB's, of as many
+    // threads as cores whatever --threads says, and its threads spin after each product while
+    // TBB's run. On 2 cores that slowed the impulse-wave flume's remesh 5x (0.45 s instead of
+    // 0.085 s a step) and its solves 10x; on the dam break it gained nothing measurable.
+    explicit EigenCg(std::string_view name) : name_(name) { Eigen::setNbThreads(1); }
     void setup(const fem::CsrMatrix& A) override {
         Stopwatch clock;
         A_ = A.eigen();
