@@ -183,13 +183,11 @@ void FractionalStep::carry_state_to_new_nodes(const model::ParticleCloud& cloud)
                     if (carry_count_[eq] > 0) {
                         p_[eq] = carry_sum_[eq] / carry_count_[eq];
                         known_[eq] = 1;
-                        const index_t node = dofs_.node(eq);
-                        if (cloud.has(node, model::NodeFlag::basal) || on_slip_wall(cloud, node)) {
-                            const Vec3& normal = cloud.normal()[node];
+                        if (const index_t b = basal_slot_[eq]; b != invalid_index) {
                             Vec3 v(carry_velocity_[0][eq], carry_velocity_[1][eq],
                                    carry_velocity_[2][eq]);
                             v /= carry_count_[eq];
-                            v -= v.dot(normal) * normal;
+                            v -= basal_[b].held * v;
                             for (int i = 0; i < 3; ++i) v_old_[i][eq] = v_iter_[i][eq] = v[i];
                         }
                     } else {
@@ -205,13 +203,42 @@ void FractionalStep::carry_state_to_new_nodes(const model::ParticleCloud& cloud)
 bool FractionalStep::on_slip_wall(const model::ParticleCloud& cloud, index_t node) const {
     if (!cloud.has(node, model::NodeFlag::wall)) return false;
     const index_t w = cloud.boundary()[node];
-    if (w < 0 || w >= static_cast<index_t>(walls_.size())) return false;
-    const model::Wall& wall = walls_[static_cast<std::size_t>(w)];
-    if (!wall.slip) return false;
-    if (!std::holds_alternative<model::BoxWall>(wall.geometry)) return true;
-    // A box's face node has an axis for its normal; an edge or corner node the sum of two or
-    // three.
-    return cloud.normal()[node].cwiseAbs().maxCoeff() > 1 - 1e-9;
+    return w >= 0 && w < static_cast<index_t>(walls_.size()) &&
+           walls_[static_cast<std::size_t>(w)].slip;
+}
+
+Eigen::Matrix3d FractionalStep::slip_wall_constraints(const model::ParticleCloud& cloud, index_t eq,
+                                                      real h, int& count) const {
+    Eigen::Matrix3d basis = Eigen::Matrix3d::Zero();
+    count = 0;
+    const auto add = [&](const Vec3& m) {
+        Vec3 r = m;
+        for (int k = 0; k < count; ++k) {
+            const Vec3 e = basis.row(k).transpose();
+            r -= r.dot(e) * e;
+        }
+        if (count < 3 && r.norm() > 0.1) basis.row(count++) = r.normalized().transpose();
+    };
+    const index_t node = dofs_.node(eq);
+    const Vec3& n = cloud.normal()[node];
+    const model::Wall& wall = walls_[static_cast<std::size_t>(cloud.boundary()[node])];
+    if (std::holds_alternative<model::BoxWall>(wall.geometry)) {
+        // A box node's normal is the sum of the inward normals of the faces it is on.
+        for (int i = 0; i < 3; ++i)
+            if (std::abs(n[i]) > 1e-9) add(std::copysign(1.0, n[i]) * Vec3::Unit(i));
+    } else {
+        add(n);
+    }
+    const auto x = cloud.position();
+    for (index_t slot : pattern_.row_slots(eq))
+        for (index_t other : pattern_.tet_equations(slot / 4)) {
+            const index_t q = dofs_.node(other);
+            if (q == node || !cloud.is_fixed(q)) continue;
+            const Vec3& m = cloud.normal()[q];
+            if (std::abs(m.dot(n)) > 0.99 || std::abs((x[node] - x[q]).dot(m)) > 1e-3 * h) continue;
+            add(m);
+        }
+    return basis;
 }
 
 void FractionalStep::classify_basal_nodes(const model::ParticleCloud& cloud, real h) {
@@ -224,10 +251,14 @@ void FractionalStep::classify_basal_nodes(const model::ParticleCloud& cloud, rea
         if (on_slip_wall(cloud, node)) {
             // Free slip: only v.n = 0 (the penalty block of update_slip_blocks), no law. A wall
             // node's tributary area is not kept: that of a lattice cell of the spacing, which
-            // only scales the penalty.
+            // only scales the penalty. Held in three directions, the node is a no-slip one.
+            int count = 0;
+            const Eigen::Matrix3d basis = slip_wall_constraints(cloud, eq, h, count);
+            if (count == 3) continue;
             BasalNode b;
             b.eq = eq;
             b.n = cloud.normal()[node];
+            b.held = basis.transpose() * basis;
             b.area = h * h;
             b.wall = true;
             dirichlet_[eq] = 0;
@@ -256,6 +287,7 @@ void FractionalStep::classify_basal_nodes(const model::ParticleCloud& cloud, rea
         BasalNode b;
         b.eq = eq;
         b.n = cloud.normal()[node];
+        b.held = b.n * b.n.transpose();
         // A node without a tributary area (a state written before areas were kept) gets the
         // area of a lattice cell of the spacing.
         b.area = cloud.area()[node] > 0 ? cloud.area()[node] : h * h;
@@ -272,8 +304,8 @@ void FractionalStep::update_slip_blocks() {
         BasalNode& node = basal_[b];
         const index_t eq = node.eq;
         const Vec3 v(v_iter_[0][eq], v_iter_[1][eq], v_iter_[2][eq]);
-        const Eigen::Matrix3d nn = node.n * node.n.transpose();
-        const real u = (v - v.dot(node.n) * node.n).norm();
+        const Eigen::Matrix3d& nn = node.held;
+        const real u = (v - nn * v).norm();
         // The mean over the (tet, moving vertex) pairs at the node of each vertex's law: mu_b at
         // the tet's strain rate and pressure over h_slip, and tan(phi_b).
         real viscous = 0, tan_phi = 0;
@@ -416,8 +448,8 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
         for (int i = 0; i < 3; ++i)
             wall_velocity_[i][eq] = moving_wall ? walls_[cloud.boundary()[node]].velocity[i] : 0.0;
     });
-    carry_state_to_new_nodes(cloud);
     classify_basal_nodes(cloud, mesh.h);
+    carry_state_to_new_nodes(cloud);
     build_momentum_pattern();
     report.basal_nodes = 0;
     for (index_t eq = 0; eq < n; ++eq)
@@ -678,7 +710,7 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                     correction = (dt / mass_[eq]) * f;
                     // No flux through a sliding surface: only the tangential part there.
                     if (const index_t b = basal_slot_[eq]; b != invalid_index)
-                        correction -= correction.dot(basal_[b].n) * basal_[b].n;
+                        correction -= basal_[b].held * correction;
                 }
                 for (int i = 0; i < 3; ++i) v_new_[i][eq] = v_pred_[i][eq] + correction[i];
             });

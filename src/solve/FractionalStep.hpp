@@ -155,7 +155,10 @@ private:
     /// An active basal node of the step with slip.
     struct BasalNode {
         index_t eq = 0;
-        Vec3 n;              ///< unit normal, to the flow
+        Vec3 n; ///< unit normal, to the flow
+        /// Projector on the directions the node holds (v.n = 0): n n^T, or on a free-slip
+        /// wall's edge or a corner with another solid the span of both normals.
+        Eigen::Matrix3d held = Eigen::Matrix3d::Zero();
         real area = 0;       ///< tributary area
         index_t surface = 0; ///< its sliding surface; unused on a free-slip wall
         bool wall = false;   ///< a node of a free-slip wall: no tangential traction
@@ -164,10 +167,14 @@ private:
     };
 
     void carry_state_to_new_nodes(const model::ParticleCloud& cloud);
-    /// True for a node of a free-slip wall that slips: one on a face, not on an edge or a
-    /// corner of a box (where two faces' v.n = 0 leave only the edge's direction; those nodes
-    /// are held, as on a no-slip wall).
+    /// True for a node of a free-slip wall.
     [[nodiscard]] bool on_slip_wall(const model::ParticleCloud& cloud, index_t node) const;
+    /// The directions a free-slip wall node holds, as orthonormal rows (`count` of them): its
+    /// face normals (one, or two on a box's edge), and the normal of each neighbouring fixed
+    /// node of another orientation whose plane passes through it (where the wall meets a floor
+    /// or another wall, the flow may only run along the corner line).
+    [[nodiscard]] Eigen::Matrix3d slip_wall_constraints(const model::ParticleCloud& cloud,
+                                                        index_t eq, real h, int& count) const;
     /// Classifies the step's basal and free-slip wall nodes: slipping ones get a BasalNode,
     /// no-slip ones are Dirichlet (velocity 0).
     void classify_basal_nodes(const model::ParticleCloud& cloud, real h);
