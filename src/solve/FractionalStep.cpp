@@ -251,10 +251,14 @@ void FractionalStep::classify_basal_nodes(const model::ParticleCloud& cloud, rea
         if (on_slip_wall(cloud, node)) {
             // Free slip: only v.n = 0 (the penalty block of update_slip_blocks), no law. A wall
             // node's tributary area is not kept: that of a lattice cell of the spacing, which
-            // only scales the penalty. Held in three directions, the node is a no-slip one.
+            // only scales the penalty. Held in two directions or more (on a box's edge, on the
+            // line where the wall meets a floor), the node is a no-slip one: free along the
+            // line, an Eulerian node's velocity has no restoring force but viscosity (the
+            // divergence sees it at rest), and the pressure of a lopsided corner patch drove
+            // such lines of a water flume to 100 m/s within 0.6 s.
             int count = 0;
             const Eigen::Matrix3d basis = slip_wall_constraints(cloud, eq, h, count);
-            if (count == 3) continue;
+            if (count >= 2) continue;
             BasalNode b;
             b.eq = eq;
             b.n = cloud.normal()[node];

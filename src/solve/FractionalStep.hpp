@@ -172,7 +172,7 @@ private:
     /// The directions a free-slip wall node holds, as orthonormal rows (`count` of them): its
     /// face normals (one, or two on a box's edge), and the normal of each neighbouring fixed
     /// node of another orientation whose plane passes through it (where the wall meets a floor
-    /// or another wall, the flow may only run along the corner line).
+    /// or another wall). A node that holds two or more is held still.
     [[nodiscard]] Eigen::Matrix3d slip_wall_constraints(const model::ParticleCloud& cloud,
                                                         index_t eq, real h, int& count) const;
     /// Classifies the step's basal and free-slip wall nodes: slipping ones get a BasalNode,
