@@ -323,13 +323,15 @@ model::CaseInfo read_info(const Table& t) {
 /// `check_dt_max`: false when [resolution] entries may set dt or dt_max; the pair is then
 /// checked per resolution (check_resolutions).
 model::TimeSpec read_time(const Table& t, bool check_dt_max) {
-    t.allow_only({"end", "dt", "adaptive", "courant", "dt_max"});
+    t.allow_only({"end", "dt", "adaptive", "courant", "dt_max", "retries"});
     model::TimeSpec time;
     t.read("end", positive, time.end);
     t.read("dt", positive, time.dt);
     t.read("adaptive", time.adaptive);
     t.read("courant", {.lo = 0, .hi = 1, .lo_open = true}, time.courant);
     t.read("dt_max", positive, time.dt_max);
+    if (const auto* n = t.get("retries"))
+        time.retries = static_cast<int>(t.reader().integer(*n, t.key("retries"), 0, 20));
     if (check_dt_max && time.dt_max < time.dt)
         t.fail("dt_max",
                fmt::format("{}{} is smaller than time.dt = {}", time.dt_max,

@@ -29,6 +29,8 @@ struct TimeSpec {
     bool adaptive = false;
     real courant = 0.3; ///< (0, 1]
     real dt_max = 1e-2; ///< s, >= dt
+    /// A step whose linear solve fails is taken again at half its dt, up to this many times.
+    int retries = 3;
 };
 
 struct OutputSpec {

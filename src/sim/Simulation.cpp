@@ -193,6 +193,7 @@ void write_summary(const fsys::path& file, const model::CaseSpec& spec, const Ru
     if (!s.failure.empty()) j["failure"] = s.failure;
     if (s.resumed_from) j["resumed_from"] = *s.resumed_from;
     j["restarts"] = s.restarts;
+    j["retries"] = s.retries;
     j["checkpoint_time"] = s.checkpoint_time ? json_number(*s.checkpoint_time) : nullptr;
     io::write_text_atomically(file, j.dump(2) + "\n");
 }
@@ -430,13 +431,23 @@ RunSummary Simulation::run() {
                 const real vmax = std::max(worst_node(cloud_).speed, 1e-12);
                 dt = std::min(spec_.time.dt_max, spec_.time.courant * courant_h / vmax);
             }
-            const real dt_step = end - t < dt * (1 - 1e-9) ? end - t : dt;
+            real dt_step = end - t < dt * (1 - 1e-9) ? end - t : dt;
             scheme.set_time_step(dt_step);
 
             clock.restart();
             if (remesh || spec_.numerics.remesh_beta <= 0 ||
-                mesher_.distortion(cloud_) > spec_.numerics.remesh_beta)
-                mesh = &mesher_.remesh(cloud_, solids_);
+                mesher_.distortion(cloud_) > spec_.numerics.remesh_beta) {
+                // Particles that coincide are bad input at t = 0, but a flow that piles them
+                // up (pushed out of a wall into the same corner) has diverged.
+                try {
+                    mesh = &mesher_.remesh(cloud_, solids_);
+                } catch (const InputError& e) {
+                    diverge(step + 1, t,
+                            fmt::format("{}; fastest node: {}", e.what(),
+                                        describe_node(cloud_, materials, worst_node(cloud_).node)));
+                    break;
+                }
+            }
             const double t_mesh = clock.seconds();
             summary.timings.tessellation += t_mesh;
             courant_h = mesh->h;
@@ -445,15 +456,38 @@ RunSummary Simulation::run() {
             // one's "remeshed" is the remeshing's and the add/remove's.
             const real volume_remeshed = mesh::kept_volume(*mesh, cloud_.position());
 
+            // A failed linear solve (an element turned inside out by the iteration's move, a
+            // preconditioner breaking down) leaves the cloud as it was: the step is taken again
+            // on the same mesh at half the dt, up to time.retries times.
             solve::StepReport r;
-            try {
-                r = scheme.advance(cloud_, *mesh);
-            } catch (const RuntimeFailure& e) {
-                diverge(step + 1, t + dt_step,
-                        fmt::format("{}; fastest node: {}", e.what(),
-                                    describe_node(cloud_, materials, worst_node(cloud_).node)));
-                break;
+            bool failed = false;
+            for (int attempt = 0;; ++attempt) {
+                try {
+                    r = scheme.advance(cloud_, *mesh);
+                    break;
+                } catch (const RuntimeFailure& e) {
+                    if (attempt < spec_.time.retries) {
+                        ++summary.retries;
+                        if (summary.warnings.size() < 20)
+                            summary.warnings.push_back(fmt::format(
+                                "step {} (t = {:.6g} s): {} at dt = {:.3g} s; taken again at "
+                                "dt = {:.3g} s",
+                                step + 1, t, e.what(), dt_step, 0.5 * dt_step));
+                        dt_step *= 0.5;
+                        scheme.set_time_step(dt_step);
+                        continue;
+                    }
+                    diverge(step + 1, t + dt_step,
+                            fmt::format("{}{}; fastest node: {}", e.what(),
+                                        attempt > 0
+                                            ? fmt::format(" (also at {} halvings of dt)", attempt)
+                                            : std::string(),
+                                        describe_node(cloud_, materials, worst_node(cloud_).node)));
+                    failed = true;
+                    break;
+                }
             }
+            if (failed) break;
             t += dt_step;
             ++step;
             summary.steps = step;

@@ -66,9 +66,10 @@ struct RunSummary {
     std::vector<real> volume_start; ///< kept mesh volume per material, m3
     std::vector<real> volume_end;
     std::vector<std::string> warnings;
-    std::string failure;                 ///< what went wrong when status is "diverged"
-    std::optional<real> resumed_from;    ///< time of the checkpoint this run continued from
-    index_t restarts = 0;                ///< times the run was resumed
+    std::string failure;              ///< what went wrong when status is "diverged"
+    std::optional<real> resumed_from; ///< time of the checkpoint this run continued from
+    index_t restarts = 0;             ///< times the run was resumed
+    index_t retries = 0; ///< steps taken again at half the dt (since this process started)
     std::optional<real> checkpoint_time; ///< time of the last checkpoint written or kept
 
     [[nodiscard]] double us_per_node_step() const {

@@ -443,6 +443,18 @@ TEST(CaseToml, UnknownKeyInEveryTableIsAnError) {
     expect_error_at(error_of(p), "wall[1].plane.up");
 }
 
+TEST(CaseToml, RetriesOfAFailedStepAreASmallCount) {
+    Parts p;
+    EXPECT_EQ(parse(p).time.retries, 3);
+    p.time = "retries = 0\n";
+    EXPECT_EQ(parse(p).time.retries, 0);
+    p.time = "retries = 21\n";
+    EXPECT_EQ(error_of(p),
+              case_file.string() + ": time.retries: 21 is too large (expected an integer <= 20)");
+    p.time = "retries = 1.5\n";
+    EXPECT_NE(error_of(p).find("time.retries: is a float"), std::string::npos) << error_of(p);
+}
+
 TEST(CaseToml, NegativeSpacingIsOutOfRange) {
     Parts p;
     p.numerics = "spacing = -0.01\n";
