@@ -130,8 +130,9 @@ check "full disk: no temporary file left" no_temporaries "$out/full_disk"
 sed -e 's/^dt = 1e-3$/dt = 0.05\ndt_max = 0.05/' -e 's/^end = 0.06$/end = 1/' "$case_file" > "$out/diverging.toml"
 run "$out/diverging.toml" -o "$out/diverging" > "$out/diverging.log" 2>&1
 check "diverging: exit 2" [ $? -eq 2 ]
+# (Its first step's failed solves are retried at smaller steps: t is that of the last try.)
 check "diverging: names the node, its material and position" \
-  grep -q "diverged at step 1, t = 0.05 s: .*node [0-9]* (water) at (" "$out/diverging.log"
+  grep -Eq "diverged at step 1, t = [0-9.e-]+ s: .*node [0-9]* \(water\) at \(" "$out/diverging.log"
 check "diverging: one line" one_line "$out/diverging.log"
 
 checks_done
