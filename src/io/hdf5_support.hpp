@@ -60,6 +60,9 @@ inline std::string hdf5_reason() {
     };
     H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &reason);
     H5Eclear2(H5E_DEFAULT);
+    // Error messages are one line: a failed write's message carries ctime()'s newline.
+    for (char& c : reason)
+        if (c == '\n' || c == '\r') c = ' ';
     return reason.empty() ? std::string("HDF5 error") : reason;
 }
 
