@@ -84,15 +84,20 @@ void add_wall_nodes(PreparedCase& p, const std::vector<WallFootprint>& walls) {
                 node.normal = Vec3::UnitZ();
                 p.cloud.add(node);
                 ++p.wall_nodes;
-                Vec3 out = Vec3::Zero();
+                // On the rim: a grid neighbour outside the footprint. A wall one node thick has
+                // rims facing each other whose directions cancel; its column takes the first
+                // outside direction, so that a thin dam still reaches down to the terrain.
+                Vec3 out = Vec3::Zero(), first = Vec3::Zero();
                 const index_t di[4] = {-1, 1, 0, 0}, dj[4] = {0, 0, -1, 1};
                 for (int k = 0; k < 4; ++k) {
                     const index_t ni = i + di[k], nj = j + dj[k];
-                    if (ni < 0 || nj < 0 || ni >= g.nx || nj >= g.ny || cells[g.at(ni, nj)] == 0)
+                    if (ni < 0 || nj < 0 || ni >= g.nx || nj >= g.ny || cells[g.at(ni, nj)] == 0) {
                         out += Vec3(di[k], dj[k], 0);
+                        if (first.isZero()) first = Vec3(di[k], dj[k], 0);
+                    }
                 }
-                if (out.isZero()) continue;
-                node.normal = out.normalized();
+                if (first.isZero()) continue;
+                node.normal = out.isZero() ? first : out.normalized();
                 for (index_t k = 1; crest - k * g.h > ground + 0.5 * g.h; ++k) {
                     node.position.z() = crest - k * g.h;
                     p.cloud.add(node);
