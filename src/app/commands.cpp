@@ -330,8 +330,13 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
     for (index_t k = 0; k < spec.materials.size(); ++k) {
         const real v0 = r.volume_start[static_cast<std::size_t>(k)];
         const real v1 = r.volume_end[static_cast<std::size_t>(k)];
-        fmt::print("  {:<12} volume {:.6g} -> {:.6g} m3 ({:+.3f} %)\n", spec.materials[k].name, v0,
+        fmt::print("  {:<12} volume {:.6g} -> {:.6g} m3 ({:+.3f} %)", spec.materials[k].name, v0,
                    v1, v0 > 0 ? 100 * (v1 / v0 - 1) : 0.0);
+        const real gone = r.outflow[static_cast<std::size_t>(k)];
+        if (gone > 0)
+            fmt::print(", {:.6g} m3 left the area ({:+.3f} % with it)", gone,
+                       v0 > 0 ? 100 * ((v1 + gone) / v0 - 1) : 0.0);
+        fmt::print("\n");
     }
     for (const auto& w : r.warnings) fmt::print("  warning: {}\n", w);
     fmt::print("  outputs in {}\n", out.string());

@@ -229,8 +229,10 @@ GisRunState gis_run_state(model::CaseSpec spec, const std::filesystem::path& out
     // The [gis] entry keeps its slip laws and gets the prepared sliding surface as its
     // geometry: the solids (alpha shape, push-out) and the solver then see the same surface
     // the basal nodes were sampled on.
-    spec.basal[surface].geometry = model::HeightFieldSurface{
-        std::make_shared<const model::HeightField>(g.data.sliding_surface), {}};
+    auto field = std::make_shared<const model::HeightField>(g.data.sliding_surface);
+    spec.basal[surface].geometry = model::HeightFieldSurface{field, {}};
+    // Beyond the grid there is no ground: a particle that flows off it leaves the run.
+    spec.domain = field;
     model::ParticleCloud cloud = with_run_boundary_ids(g.cloud, static_cast<index_t>(surface));
     model::Solids solids = model::case_solids(spec);
     io::Georeference georeference{g.origin, g.crs_wkt};

@@ -4,6 +4,7 @@
 // later, the solver. Defaults live here, beside the fields that use them.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -109,6 +110,11 @@ struct CaseSpec {
     /// [gis]: the terrain and bodies come from rasters instead of [[block]]s and [[wall]]s.
     std::optional<GisSpec> gis;
     std::vector<SlidingSurface> basal; ///< [[basal]] sliding surfaces, in the order of the file
+    /// The plan area of the computation, where there is one: a moving particle that leaves it
+    /// has no ground under it and leaves the run, its volume counted as outflow (summary.json).
+    /// `frana run` sets it for a [gis] case to the prepared sliding surface (the node grid,
+    /// where it has data); other cases have none, their walls and surfaces bound the flow.
+    std::shared_ptr<const HeightField> domain;
     /// [resolution]: every named resolution, in the order of the file (empty: none declared).
     std::vector<Resolution> resolutions;
     /// The name of the resolution applied to `numerics` and `time` (empty when the case

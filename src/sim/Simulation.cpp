@@ -28,6 +28,7 @@
 #include "sim/Envelope.hpp"
 #include "sim/Probes.hpp"
 #include "sim/checkpoint.hpp"
+#include "sim/domain.hpp"
 #include "sim/growing_csv.hpp"
 #include "sim/wall_force.hpp"
 
@@ -177,6 +178,21 @@ void write_summary(const fsys::path& file, const model::CaseSpec& spec, const Ru
         change[spec.materials[k].name] = json_number(v0 > 0 ? v1 / v0 - 1 : 0);
     }
     j["volume_change"] = change;
+    // What left the domain is gone from the kept volume but was not lost by the scheme: the
+    // balance adds it back.
+    nlohmann::ordered_json outflow = nlohmann::ordered_json::object();
+    nlohmann::ordered_json balance = nlohmann::ordered_json::object();
+    for (index_t k = 0; k < spec.materials.size(); ++k) {
+        const auto u = static_cast<std::size_t>(k);
+        const real v0 = s.volume_start[u];
+        const real out = u < s.outflow.size() ? s.outflow[u] : 0;
+        outflow[spec.materials[k].name] = json_number(out);
+        balance[spec.materials[k].name] =
+            json_number(v0 > 0 ? (s.volume_end[u] + out) / v0 - 1 : 0);
+    }
+    j["outflow"] = outflow;
+    j["left_domain"] = s.left_domain;
+    j["volume_balance"] = balance;
     nlohmann::ordered_json pj = nlohmann::ordered_json::object();
     for (const auto& c : probes.summary())
         pj[c.column] = {{"min", json_number(c.min)},
@@ -289,6 +305,8 @@ RunSummary Simulation::run() {
         summary.nodes_max = p.nodes_max;
         summary.timings = p.timings;
         summary.volume_start = p.volume_start;
+        summary.outflow = p.outflow;
+        summary.left_domain = p.left_domain;
         wall_before = p.wall_seconds;
         probes.restore(resumed->probes);
         envelope_state = std::move(resumed->envelope);
@@ -299,6 +317,7 @@ RunSummary Simulation::run() {
         resumed.reset(); // the cloud has moved out; the rest is copied
     } else {
         v_limit = speed_limit(cloud_, spec_);
+        summary.outflow.assign(static_cast<std::size_t>(nmat), 0);
     }
     // The envelope's rows are the basal nodes of the cloud the run starts from (the resumed
     // one keeps their order); a checkpoint with an envelope continues its maxima.
@@ -333,6 +352,8 @@ RunSummary Simulation::run() {
         p.restarts = summary.restarts;
         p.timings = summary.timings;
         p.volume_start = summary.volume_start;
+        p.outflow = summary.outflow;
+        p.left_domain = summary.left_domain;
         p.warnings = summary.warnings;
         return p;
     };
@@ -538,9 +559,12 @@ RunSummary Simulation::run() {
                 add_remove.surface_quota =
                     mesh::surface_quota(cloud_, volumes, summary.volume_start);
             const auto counts = mesh::add_remove_particles(cloud_, *mesh, solids_, add_remove);
-            remesh = counts.added > 0 || counts.removed > 0;
+            const index_t left =
+                spec_.domain ? leave_domain(cloud_, *spec_.domain, summary.outflow) : 0;
+            summary.left_domain += left;
+            remesh = counts.added > 0 || counts.removed > 0 || left > 0;
             // Removal compacts the cloud: the envelope finds its basal nodes again.
-            if (counts.removed > 0) envelope.reindex(cloud_);
+            if (counts.removed > 0 || left > 0) envelope.reindex(cloud_);
 
             std::string row = fmt::format(
                 "{},{:.9g},{:.6g},{},{:.3g},{},{},{},{},{},{},{},{},{},{}", step, t, dt_step,

@@ -65,6 +65,10 @@ struct RunSummary {
     RunTimings timings;
     std::vector<real> volume_start; ///< kept mesh volume per material, m3
     std::vector<real> volume_end;
+    /// Nodal volume per material of the particles that left the case's domain, m3, and their
+    /// number (CaseSpec::domain; zero without one).
+    std::vector<real> outflow;
+    index_t left_domain = 0;
     std::vector<std::string> warnings;
     std::string failure;              ///< what went wrong when status is "diverged"
     std::optional<real> resumed_from; ///< time of the checkpoint this run continued from

@@ -49,6 +49,14 @@ private:
     std::map<std::string, std::vector<real>> by_name_;
 };
 
+/// run.outflow: the volume per material (none recorded: zero), then the number of particles.
+std::vector<real> outflow_values(const RunProgress& p, index_t materials) {
+    std::vector<real> v(static_cast<std::size_t>(materials), 0.0);
+    std::copy_n(p.outflow.begin(), std::min(p.outflow.size(), v.size()), v.begin());
+    v.push_back(static_cast<real>(p.left_domain));
+    return v;
+}
+
 index_t basal_count(const model::ParticleCloud& cloud) {
     return cloud.count(model::NodeFlag::basal);
 }
@@ -130,6 +138,7 @@ void write_checkpoint(const fs::path& file, const model::CaseSpec& spec,
           static_cast<real>(p.restarts)}},
         {"run.timings", 1, {t.tessellation, t.assembly, t.solve, t.output, t.other}},
         {"run.volume_start", 1, p.volume_start},
+        {"run.outflow", 1, outflow_values(p, spec.materials.size())},
         {"probes.state", 1, {static_cast<real>(probes.samples), probes.time}},
         {"probes.row", 1, probes.row},
         {"probes.min", 1, probes.min},
@@ -177,7 +186,14 @@ Checkpoint read_checkpoint(const fs::path& file, const model::CaseSpec& spec,
     p.restarts = static_cast<index_t>(counters[3]);
     const auto& t = a.get("run.timings", 5);
     p.timings = {t[0], t[1], t[2], t[3], t[4]};
-    p.volume_start = a.get("run.volume_start", static_cast<std::size_t>(spec.materials.size()));
+    const auto nmat = static_cast<std::size_t>(spec.materials.size());
+    p.volume_start = a.get("run.volume_start", nmat);
+    p.outflow.assign(nmat, 0);
+    if (a.has("run.outflow")) {
+        const auto& o = a.get("run.outflow", nmat + 1);
+        std::copy(o.begin(), o.begin() + static_cast<std::ptrdiff_t>(nmat), p.outflow.begin());
+        p.left_domain = static_cast<index_t>(o[nmat]);
+    }
 
     const ProbeSet probes(spec);
     const std::size_t columns = probes.columns().size();

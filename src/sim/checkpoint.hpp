@@ -10,6 +10,8 @@
 //   /solver/run.counters          4    node-steps, most active nodes, wall seconds, restarts
 //   /solver/run.timings           5    tessellation, assembly, solve, output, other, s
 //   /solver/run.volume_start      k    kept mesh volume per material at t = 0, m3
+//   /solver/run.outflow           k+1  volume per material that left the domain, m3, and
+//                                      the number of particles (absent: none left)
 //   /solver/probes.state          2    samples taken, time of the last one
 //   /solver/probes.row / .min / .max   one value per probes.csv column
 //   /solver/envelope.state        3    1 once the first update was done, time of the last
@@ -52,6 +54,8 @@ struct RunProgress {
     index_t restarts = 0;    ///< segments before this one
     RunTimings timings;
     std::vector<real> volume_start;
+    std::vector<real> outflow; ///< per material, m3 (RunSummary::outflow)
+    index_t left_domain = 0;
     std::vector<std::string> warnings;
 };
 
