@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <utility>
 #include <variant>
@@ -198,6 +199,92 @@ void FractionalStep::carry_state_to_new_nodes(const model::ParticleCloud& cloud)
             },
             std::plus<>());
     }
+}
+
+/// An Eulerian node is a fixed point the material flows past: its momentum equation in the
+/// Lagrangian scheme's form, (v^(n+1) - v^n) / dt = forces, lacks the transport (v.grad) v. A
+/// steady pressure gradient along the surface, which in the flow balances that transport
+/// (Bernoulli), then accelerated the node step after step without bound: 650 m/s at the
+/// bottom of the Vajont's gorge after 20 s with the water at 50 m/s. Taken
+/// semi-Lagrangian, the transport is bounded by construction: v^n becomes the velocity found
+/// at the departure point x - dt v^n on the wetted surface faces around the node (faces of
+/// kept tets whose three nodes are fixed; a no-slip node's velocity there is its own, zero),
+/// linear on the face that holds the point's projection, or the nearest one. A node at rest, or
+/// in a uniform slip, keeps its velocity exactly. The explicit K_c of seed 5.28
+/// (numerics.basal_convection) replaces it when asked for.
+void FractionalStep::transport_eulerian_velocities(const model::ParticleCloud& cloud,
+                                                   const mesh::TetMesh& mesh, real dt) {
+    const auto nb = static_cast<index_t>(basal_.size());
+    if (nb == 0) return;
+    const auto x = cloud.position();
+    const std::size_t faces = mesh.boundary_faces.size();
+    // The slot of each face's Eulerian nodes, CSR by slot.
+    star_start_.assign(static_cast<std::size_t>(nb) + 1, 0);
+    const auto slot_of = [&](index_t node) -> index_t {
+        const index_t eq = dofs_.equation(node);
+        return eq == invalid_index ? invalid_index : basal_slot_[eq];
+    };
+    const auto surface_face = [&](std::size_t f) {
+        if (mesh.free_surface_face[f]) return false;
+        for (index_t v : mesh.boundary_faces[f])
+            if (!cloud.is_fixed(v) || dofs_.equation(v) == invalid_index) return false;
+        return true;
+    };
+    for (std::size_t f = 0; f < faces; ++f) {
+        if (!surface_face(f)) continue;
+        for (index_t v : mesh.boundary_faces[f])
+            if (const index_t b = slot_of(v); b != invalid_index) ++star_start_[b + 1];
+    }
+    for (index_t b = 0; b < nb; ++b) star_start_[b + 1] += star_start_[b];
+    star_faces_.resize(static_cast<std::size_t>(star_start_[nb]));
+    std::vector<index_t> fill(star_start_.begin(), star_start_.end() - 1);
+    for (std::size_t f = 0; f < faces; ++f) {
+        if (!surface_face(f)) continue;
+        for (index_t v : mesh.boundary_faces[f])
+            if (const index_t b = slot_of(v); b != invalid_index)
+                star_faces_[fill[b]++] = static_cast<index_t>(f);
+    }
+    transported_.resize(static_cast<std::size_t>(nb));
+    const auto velocity = [&](index_t node) {
+        const index_t eq = dofs_.equation(node);
+        return Vec3(v_old_[0][eq], v_old_[1][eq], v_old_[2][eq]);
+    };
+    parallel_for(nb, [&](index_t b) {
+        const BasalNode& node = basal_[b];
+        const index_t self = dofs_.node(node.eq);
+        const Vec3 v = velocity(self);
+        Vec3& out = transported_[b];
+        out = v;
+        if (v.squaredNorm() == 0) return;
+        const Vec3 d = x[self] - dt * v;
+        real best = -std::numeric_limits<real>::infinity();
+        for (index_t k = star_start_[b]; k < star_start_[b + 1]; ++k) {
+            const Tri& f = mesh.boundary_faces[static_cast<std::size_t>(star_faces_[k])];
+            const Vec3 a = x[f[0]], e1 = x[f[1]] - a, e2 = x[f[2]] - a;
+            // Barycentric coordinates of d's projection on the face's plane.
+            const real g11 = e1.dot(e1), g12 = e1.dot(e2), g22 = e2.dot(e2);
+            const real det = g11 * g22 - g12 * g12;
+            if (!(det > 0)) continue;
+            const Vec3 r = d - a;
+            const real r1 = r.dot(e1), r2 = r.dot(e2);
+            real l1 = (g22 * r1 - g12 * r2) / det, l2 = (g11 * r2 - g12 * r1) / det;
+            real l0 = 1 - l1 - l2;
+            const real inside = std::min({l0, l1, l2}); // >= 0: the face holds it
+            if (inside <= best) continue;
+            best = inside;
+            // Outside the face: the nearest of its points along the clamped coordinates.
+            l0 = std::max(l0, 0.0);
+            l1 = std::max(l1, 0.0);
+            l2 = std::max(l2, 0.0);
+            const real sum = l0 + l1 + l2;
+            out = (l0 * velocity(f[0]) + l1 * velocity(f[1]) + l2 * velocity(f[2])) / sum;
+            if (inside >= 0) break;
+        }
+        out -= node.held * out;
+    });
+    for (index_t b = 0; b < nb; ++b)
+        for (int i = 0; i < 3; ++i)
+            v_old_[i][basal_[b].eq] = v_iter_[i][basal_[b].eq] = transported_[b][i];
 }
 
 bool FractionalStep::on_slip_wall(const model::ParticleCloud& cloud, index_t node) const {
@@ -454,6 +541,7 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
     });
     classify_basal_nodes(cloud, mesh.h);
     carry_state_to_new_nodes(cloud);
+    if (!params_.basal_convection) transport_eulerian_velocities(cloud, mesh, dt);
     build_momentum_pattern();
     report.basal_nodes = 0;
     for (index_t eq = 0; eq < n; ++eq)
@@ -474,6 +562,7 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
     loads_.resize(tet_material_.size());
     pressure_load_.resize(tet_material_.size());
     dp_sum_.resize(tet_material_.size());
+    dp_gradient_.resize(tet_material_.size());
     parallel_for(ntets, [&](index_t k) {
         const Tet& t = mesh.kept_tet(pattern_.kept_index(k));
         for (int a = 0; a < 4; ++a) tet_material_[k][a] = cloud.is_fixed(t[a]) ? -1 : mat[t[a]];
@@ -533,18 +622,16 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                 const real vol = fem::measure(e.geometry);
                 const real he = std::cbrt(6.0 * std::sqrt(2.0) * vol);
                 Vec3 vbar = Vec3::Zero();
-                fem::Vec4 pe;
-                for (int a = 0; a < 4; ++a) {
+                for (int a = 0; a < 4; ++a)
                     for (int i = 0; i < 3; ++i) vbar[i] += 0.25 * q[a]->v[i];
-                    pe[a] = q[a]->p_old;
-                }
                 e.tau = 1.0 / (params_.stabilisation * e.rho / dt + 4.0 * e.mu / (he * he) +
                                2.0 * e.rho * vbar.norm() / he);
-                loads_[k].grad_p_old = e.geometry.grad.transpose() * pe;
             } else {
                 e.tau = 0;
-                loads_[k].grad_p_old.setZero();
             }
+            // grad p^n: the stabilisation's, and the pressure force on the Eulerian nodes.
+            const fem::Vec4 pe(q[0]->p_old, q[1]->p_old, q[2]->p_old, q[3]->p_old);
+            loads_[k].grad_p_old = e.geometry.grad.transpose() * pe;
         });
         update_slip_blocks();
         // One pass over the rows for
@@ -591,10 +678,17 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                 mass_[eq] = s[4];
                 const index_t b = basal_slot_[eq];
                 const Vec3 convection = b == invalid_index ? Vec3::Zero() : basal_[b].convection;
+                // The pressure force: D^T p^n, integral p grad N, on the Lagrangian nodes; on
+                // the Eulerian ones (slipping basal and free-slip wall nodes) -integral N grad p,
+                // i.e. with the boundary term integral N p n over the surface's faces added back.
+                // That term is a normal force in the continuum, but the faces around a node of a
+                // curved or faceted surface are not normal to the node's normal: against water
+                // slipping almost freely (h_slip = 1 m) its tangential part, p times the faces'
+                // tilt, drove basal nodes under 200 m of water to 2000 m/s.
                 for (int i = 0; i < 3; ++i)
                     momentum_rhs_[i][eq] =
                         s[4] * (v_old_[i][eq] / dt + gravity[i] - convection[i]) - s[5 + i] +
-                        s[8 + i];
+                        (b == invalid_index ? s[8 + i] : -s[1 + i]);
                 fill_momentum_rows(eq);
             });
         report.assembly_seconds += clock.seconds();
@@ -699,13 +793,23 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
         parallel_for(ntets, [&](index_t k) {
             const auto& eqs = pattern_.tet_equations(k);
             real sum = 0;
-            for (int a = 0; a < 4; ++a) sum += dp_[eqs[a]];
+            fem::Vec4 dp;
+            for (int a = 0; a < 4; ++a) {
+                dp[a] = dp_[eqs[a]];
+                sum += dp[a];
+            }
             dp_sum_[k] = sum;
+            dp_gradient_[k] = tet_[k].geometry.grad.transpose() * dp;
         });
+        // As in the predictor: D^T dp on the Lagrangian nodes, -integral N grad dp on the
+        // Eulerian ones.
         pattern_.gather_rows(
             [&](index_t k, index_t a) -> Vec3 {
                 const fem::TetGeometry& g = tet_[k].geometry;
-                const real q = 0.25 * fem::measure(g) * dp_sum_[k];
+                const real quarter = 0.25 * fem::measure(g);
+                if (basal_slot_[pattern_.tet_equations(k)[a]] != invalid_index)
+                    return -quarter * dp_gradient_[k];
+                const real q = quarter * dp_sum_[k];
                 return Vec3(q * g.grad(a, 0), q * g.grad(a, 1), q * g.grad(a, 2));
             },
             [&](index_t eq, const Vec3& f) {

@@ -167,6 +167,11 @@ private:
     };
 
     void carry_state_to_new_nodes(const model::ParticleCloud& cloud);
+    /// The convective term of the Eulerian nodes' momentum, semi-Lagrangian: v^n of each
+    /// slipping basal and free-slip wall node becomes the velocity at its departure point
+    /// x - dt v^n, interpolated on the wetted surface faces around it (its tangential part).
+    void transport_eulerian_velocities(const model::ParticleCloud& cloud, const mesh::TetMesh& mesh,
+                                       real dt);
     /// True for a node of a free-slip wall.
     [[nodiscard]] bool on_slip_wall(const model::ParticleCloud& cloud, index_t node) const;
     /// The directions a free-slip wall node holds, as orthonormal rows (`count` of them): its
@@ -210,6 +215,9 @@ private:
     std::vector<TetLoads> loads_;
     std::vector<PressureLoad> pressure_load_;
     std::vector<real> dp_sum_;
+    std::vector<Vec3> dp_gradient_;
+    std::vector<index_t> star_start_, star_faces_; ///< surface faces around each Eulerian node
+    std::vector<Vec3> transported_; ///< grad dp per tet (the correction on Eulerian nodes)
     Fields v_old_, v_iter_, v_pred_, v_new_, wall_velocity_, projection_, momentum_rhs_;
     Fields carry_velocity_;
     Field p_, p_old_, dp_, mass_, pressure_rhs_, surface_increment_, carry_sum_;
