@@ -4,8 +4,8 @@ BUILD      ?= build
 JOBS       ?= $(shell nproc)
 WERROR     ?= OFF
 CMAKE_ARGS ?=
-DEMO_CASE  ?= cases/lab/dambreak/case.toml
-DEMO_OUT   ?= out/dambreak
+DEMO_CASE  ?= cases/vajont/case.toml
+DEMO_OUT   ?= out/vajont
 
 .PHONY: all deps configure build demo test unit verification nightly bench asan format clean
 
@@ -20,10 +20,16 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
-	$(BUILD)/frana info $(DEMO_CASE)
-	$(BUILD)/frana prepare $(DEMO_CASE) -o $(DEMO_OUT)
-	@echo "demo: open $(DEMO_OUT)/initial.vtu in ParaView"
+# The Vajont case at its quick resolution: the slide, the lake and the wave in one run, then
+# the maps. Builds only the frana executable (the tests are `make test`'s).
+demo: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target frana
+	$(BUILD)/frana run $(DEMO_CASE) -o $(DEMO_OUT) --threads $(JOBS)
+	$(BUILD)/frana post $(DEMO_OUT)
+	@echo "demo: maps (PNG, GeoTIFF) in $(DEMO_OUT)/post: overview.png, max_wave_height.png,"
+	@echo "demo:   max_flow_height_rock.png, deposit_thickness.png, runup_profile.png, ..."
+	@echo "demo: metrics in $(DEMO_OUT)/post/metrics.json, summary in $(DEMO_OUT)/post/report.md;"
+	@echo "demo: the run's states in $(DEMO_OUT)/results.pvd (ParaView), its figures in $(DEMO_OUT)/summary.json"
 
 test: build
 	cd $(BUILD) && ctest -LE nightly --output-on-failure -j $(JOBS)

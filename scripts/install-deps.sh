@@ -20,6 +20,9 @@ packages=(
   clang-14 libclang-rt-14-dev
   # plots of the verification cases against their references (PNG)
   gnuplot-nox
+  # the historical cases' terrain generators (cases/*/make_terrain.py) and the checks of
+  # their outputs: Python's standard library, GDAL's and HDF5's command-line tools
+  python3 gdal-bin hdf5-tools
 )
 
 missing=()
