@@ -87,3 +87,28 @@ gtest_discover_tests(frana_verification_tests TEST_FILTER "-*Nightly.*"
                      PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(frana_verification_tests TEST_FILTER "*Nightly.*"
                      PROPERTIES LABELS nightly TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
+
+# The historical cases (cases/vajont, frank, cougar) as a user runs them: prepare, run and
+# post at the `smoke` resolution (a few seconds of the event; label verification), and the
+# `quick` resolution to the end against the figures of the case's README (expected.toml;
+# label nightly). Their rasters are what their generators write (label unit).
+add_test(NAME cli.terrain_generators
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/terrain_generators.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/output/cli_terrain_generators)
+set_tests_properties(cli.terrain_generators PROPERTIES LABELS unit)
+foreach(event_probe vajont:rock_centroid frank:c_rock cougar:c)
+  string(REPLACE ":" ";" pair ${event_probe})
+  list(GET pair 0 event)
+  list(GET pair 1 centroid)
+  add_test(NAME event.${event}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/event.sh $<TARGET_FILE:frana>
+                   ${PROJECT_SOURCE_DIR}/cases/${event}/case.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/output/event_${event} smoke ${centroid})
+  set_tests_properties(event.${event} PROPERTIES LABELS verification TIMEOUT 600)
+  add_test(NAME event.${event}_quick
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/event.sh $<TARGET_FILE:frana>
+                   ${PROJECT_SOURCE_DIR}/cases/${event}/case.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/output/event_${event}_quick quick ${centroid}
+                   ${PROJECT_SOURCE_DIR}/cases/${event}/expected.toml)
+  set_tests_properties(event.${event}_quick PROPERTIES LABELS nightly TIMEOUT 3600)
+endforeach()

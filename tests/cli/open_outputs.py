@@ -5,7 +5,7 @@
 
 By extension: .vtu (the XML header, then every appended array decompressed with zlib and its
 size checked against the points, cells and components the header declares), .pvd (XML, every
-dataset it lists exists), .json (parses), .csv (a header and rows of as many numbers), .png
+dataset it lists exists), .json (parses), .csv (a header, and rows of as many numbers or words), .png
 (signature, chunk CRCs, IEND last), .tif (gdalinfo -checksum reads every pixel), .geojson
 (ogrinfo reads every feature), .h5 (h5ls -r lists every object; the HDF5 signature when h5ls
 is missing), .md (UTF-8 text). Prints one line per file that fails, a tally, and exits 1 on any
@@ -106,8 +106,8 @@ def check_pvd(path):
 def check_csv(path):
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
-    if len(rows) < 2:
-        raise ValueError("no data rows")
+    if not rows or not rows[0]:
+        raise ValueError("no header")  # a header alone is an empty table (a dry case's run-up)
     width = len(rows[0])
     for k, row in enumerate(rows[1:], start=2):
         if len(row) != width:
