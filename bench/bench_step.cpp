@@ -2,6 +2,7 @@
 // node-step, split into tessellation (remesh: Delaunay, alpha shape, boundary), assembly,
 // linear solves and the rest (add/remove particles, bookkeeping), at 1 and 2 threads.
 // Usage: frana_bench_step [steps = 20] [spacing = 0.01] [threads = 1,2] [pressure tolerance]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -61,7 +62,8 @@ void run(int threads, int steps, real h, real pressure_tolerance) {
     scheme.initial_pressure(cloud, mesher.remesh(cloud, solids));
 
     double mesh_s = 0, assembly_s = 0, solve_s = 0, other_s = 0, node_steps = 0;
-    double momentum_s = 0, setup_s = 0;
+    double momentum_s = 0, setup_s = 0, iterations_s = 0;
+    mesh::MesherTimings stages; // summed over the steps
     int picard = 0, momentum_it = 0, pressure_it = 0;
     const Stopwatch total;
     const double cpu0 = cpu_seconds();
@@ -69,11 +71,16 @@ void run(int threads, int steps, real h, real pressure_tolerance) {
         Stopwatch c;
         const mesh::TetMesh& m = mesher.remesh(cloud, solids);
         mesh_s += c.seconds();
+        stages.select += mesher.timings().select;
+        stages.tessellation += mesher.timings().tessellation;
+        stages.alpha_shape += mesher.timings().alpha_shape;
+        stages.boundary += mesher.timings().boundary;
         const auto r = scheme.advance(cloud, m);
         assembly_s += r.assembly_seconds;
         solve_s += r.solve_seconds;
         momentum_s += r.momentum_seconds;
         setup_s += r.pressure_setup_seconds;
+        iterations_s += r.pressure_solve_seconds;
         picard += r.picard_iterations;
         momentum_it += r.momentum_iterations;
         pressure_it += r.pressure_iterations;
@@ -93,8 +100,15 @@ void run(int threads, int steps, real h, real pressure_tolerance) {
                 threads, threads > 1 ? "s" : "", steps, node_steps / steps, us(wall), us(mesh_s),
                 us(assembly_s), us(solve_s), us(rest), double(picard) / steps,
                 double(momentum_it) / steps, double(pressure_it) / steps, us(cpu));
-    std::printf("  solves = momentum %.2f + pressure setup %.2f + pressure iterations %.2f\n",
-                us(momentum_s), us(setup_s), us(solve_s - momentum_s - setup_s));
+    std::printf("  solves: momentum %.2f, pressure setup %.2f, pressure iterations %.2f; on 2 "
+                "threads the setup runs beside the momentum solve and the pressure right-hand "
+                "side, which hides %.2f\n",
+                us(momentum_s), us(setup_s), us(iterations_s),
+                us(std::max(0.0, momentum_s + setup_s + iterations_s - solve_s)));
+    std::printf("  tessellation = node selection %.2f + Delaunay %.2f + alpha shape %.2f + "
+                "boundary %.2f\n",
+                us(stages.select), us(stages.tessellation), us(stages.alpha_shape),
+                us(stages.boundary));
     // A fingerprint of the final state, to compare variants of the solver.
     real speed = 0, pressure = 0, height = 0;
     for (index_t i = 0; i < cloud.size(); ++i) {

@@ -10,6 +10,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/task_group.h>
 
 #include "core/Stopwatch.hpp"
 #include "core/error.hpp"
@@ -537,6 +538,79 @@ index_t FractionalStep::cap_eulerian_speeds() {
         std::plus<>());
 }
 
+/// Momentum predictor: the node-major system from the last iterate, into v_pred_.
+void FractionalStep::predict_momentum(StepReport& report) {
+    const index_t n = dofs_.size();
+    parallel_for(n, [&](index_t eq) {
+        for (int i = 0; i < 3; ++i) system_solution_[3 * eq + i] = v_iter_[i][eq];
+    });
+    momentum_solver_->setup(momentum_system_);
+    const auto r = momentum_solver_->solve(system_rhs_, system_solution_, params_.momentum);
+    if (!r.converged)
+        throw RuntimeFailure("momentum solve did not converge: " + std::to_string(r.iterations) +
+                             " iterations, residual " + std::to_string(r.relative_residual));
+    report.momentum_iterations += r.iterations;
+    parallel_for(n, [&](index_t eq) {
+        for (int i = 0; i < 3; ++i) v_pred_[i][eq] = system_solution_[3 * eq + i];
+    });
+}
+
+/// Pressure: (1/rho + tau/dt) L dp = -D v~ / dt - (tau/dt) (L p^n - D_w pi), p = 0 on
+/// the free surface. The tau term is the stabilisation of the incremental form: it
+/// vanishes for a pressure whose gradient is continuous (a linear one, hydrostatic
+/// included), so it does not disturb the state it is meant to keep.
+///
+/// The divergence is that of the mesh's velocity, in which the Eulerian basal nodes stand
+/// still: the Lagrangian elements then keep their volume, which is the material's. With
+/// the material's velocity there (the slip velocity), a flow spreading over the surface
+/// (div_s v_t > 0) shrank the elements on it by dt div_s v_t per step, although its
+/// velocity was divergence-free: a slumping block lost 15 % in 0.5 s.
+void FractionalStep::assemble_pressure_rhs(real dt, bool stabilised) {
+    const index_t n = dofs_.size();
+    const index_t ntets = pattern_.tets();
+    parallel_for(n, [&](index_t eq) {
+        const bool eulerian = basal_slot_[eq] != invalid_index;
+        for (int i = 0; i < 3; ++i) {
+            node_load_[eq].v[i] = eulerian ? 0.0 : v_pred_[i][eq];
+            node_load_[eq].pi[i] = projection_[i][eq];
+        }
+    });
+    parallel_for(ntets, [&](index_t k) {
+        const auto& eqs = pattern_.tet_equations(k);
+        const std::array<const NodeLoad*, 4> q{&node_load_[eqs[0]], &node_load_[eqs[1]],
+                                               &node_load_[eqs[2]], &node_load_[eqs[3]]};
+        const TetState& e = tet_[k];
+        PressureLoad& l = pressure_load_[k];
+        const real vol = fem::measure(e.geometry);
+        fem::ElementVector u;
+        for (int a = 0; a < 4; ++a) u.segment<3>(3 * a) = q[a]->v;
+        l.divergence = -0.25 * fem::integral_divergence(e.geometry, u) / dt;
+        if (stabilised) {
+            Vec3 pi = Vec3::Zero();
+            for (int a = 0; a < 4; ++a)
+                for (int i = 0; i < 3; ++i) pi[i] += 0.25 * q[a]->pi[i];
+            l.stabilisation = e.tau / dt * vol;
+            l.gradient_jump = loads_[k].grad_p_old - pi;
+        } else {
+            l.stabilisation = 0;
+            l.gradient_jump.setZero();
+        }
+    });
+    pattern_.gather_rows(
+        [&](index_t k, index_t a) -> Eigen::Matrix<real, 1, 1> {
+            const PressureLoad& l = pressure_load_[k];
+            const auto& g = tet_[k].geometry.grad;
+            return Eigen::Matrix<real, 1, 1>(l.divergence -
+                                             l.stabilisation * (g(a, 0) * l.gradient_jump[0] +
+                                                                g(a, 1) * l.gradient_jump[1] +
+                                                                g(a, 2) * l.gradient_jump[2]));
+        },
+        [&](index_t eq, const Eigen::Matrix<real, 1, 1>& s) {
+            // With the Dirichlet rows' part from the rows pass (apply_dirichlet_row).
+            pressure_rhs_[eq] = free_surface_[eq] ? pressure_lift_[eq] : s[0] + pressure_lift_[eq];
+        });
+}
+
 StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetMesh& mesh) {
     StepReport report;
     Stopwatch clock;
@@ -555,7 +629,8 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
     for (Fields* f :
          {&v_old_, &v_iter_, &v_pred_, &v_new_, &wall_velocity_, &projection_, &momentum_rhs_})
         for (auto& c : *f) c.resize(nn);
-    for (Field* f : {&p_, &p_old_, &dp_, &mass_, &pressure_rhs_, &surface_increment_})
+    for (Field* f :
+         {&p_, &p_old_, &dp_, &mass_, &pressure_rhs_, &pressure_lift_, &surface_increment_})
         f->resize(nn);
     fixed_.resize(nn);
     dirichlet_.resize(nn);
@@ -735,90 +810,53 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
                         s[4] * (v_old_[i][eq] / dt + gravity[i] - convection[i]) - s[5 + i] +
                         (b == invalid_index ? s[8 + i] : -s[1 + i]);
                 fill_momentum_rows(eq);
-            });
-        report.assembly_seconds += clock.seconds();
-
-        // Momentum predictor: the node-major system, from the last iterate.
-        clock.restart();
-        parallel_for(n, [&](index_t eq) {
-            for (int i = 0; i < 3; ++i) system_solution_[3 * eq + i] = v_iter_[i][eq];
-        });
-        momentum_solver_->setup(momentum_system_);
-        {
-            const auto r = momentum_solver_->solve(system_rhs_, system_solution_, params_.momentum);
-            if (!r.converged)
-                throw RuntimeFailure(
-                    "momentum solve did not converge: " + std::to_string(r.iterations) +
-                    " iterations, residual " + std::to_string(r.relative_residual));
-            report.momentum_iterations += r.iterations;
-        }
-        parallel_for(n, [&](index_t eq) {
-            for (int i = 0; i < 3; ++i) v_pred_[i][eq] = system_solution_[3 * eq + i];
-        });
-        report.momentum_seconds += clock.seconds();
-        report.solve_seconds += clock.seconds();
-
-        // Pressure: (1/rho + tau/dt) L dp = -D v~ / dt - (tau/dt) (L p^n - D_w pi), p = 0 on
-        // the free surface. The tau term is the stabilisation of the incremental form: it
-        // vanishes for a pressure whose gradient is continuous (a linear one, hydrostatic
-        // included), so it does not disturb the state it is meant to keep.
-        //
-        // The divergence is that of the mesh's velocity, in which the Eulerian basal nodes stand
-        // still: the Lagrangian elements then keep their volume, which is the material's. With
-        // the material's velocity there (the slip velocity), a flow spreading over the surface
-        // (div_s v_t > 0) shrank the elements on it by dt div_s v_t per step, although its
-        // velocity was divergence-free: a slumping block lost 15 % in 0.5 s.
-        clock.restart();
-        parallel_for(n, [&](index_t eq) {
-            const bool eulerian = basal_slot_[eq] != invalid_index;
-            for (int i = 0; i < 3; ++i) {
-                node_load_[eq].v[i] = eulerian ? 0.0 : v_pred_[i][eq];
-                node_load_[eq].pi[i] = projection_[i][eq];
-            }
-        });
-        parallel_for(ntets, [&](index_t k) {
-            const auto& eqs = pattern_.tet_equations(k);
-            const std::array<const NodeLoad*, 4> q{&node_load_[eqs[0]], &node_load_[eqs[1]],
-                                                   &node_load_[eqs[2]], &node_load_[eqs[3]]};
-            const TetState& e = tet_[k];
-            PressureLoad& l = pressure_load_[k];
-            const real vol = fem::measure(e.geometry);
-            fem::ElementVector u;
-            for (int a = 0; a < 4; ++a) u.segment<3>(3 * a) = q[a]->v;
-            l.divergence = -0.25 * fem::integral_divergence(e.geometry, u) / dt;
-            if (stabilised) {
-                Vec3 pi = Vec3::Zero();
-                for (int a = 0; a < 4; ++a)
-                    for (int i = 0; i < 3; ++i) pi[i] += 0.25 * q[a]->pi[i];
-                l.stabilisation = e.tau / dt * vol;
-                l.gradient_jump = loads_[k].grad_p_old - pi;
-            } else {
-                l.stabilisation = 0;
-                l.gradient_jump.setZero();
-            }
-        });
-        pattern_.gather_rows(
-            [&](index_t k, index_t a) -> Eigen::Matrix<real, 1, 1> {
-                const PressureLoad& l = pressure_load_[k];
-                const auto& g = tet_[k].geometry.grad;
-                return Eigen::Matrix<real, 1, 1>(l.divergence -
-                                                 l.stabilisation * (g(a, 0) * l.gradient_jump[0] +
-                                                                    g(a, 1) * l.gradient_jump[1] +
-                                                                    g(a, 2) * l.gradient_jump[2]));
-            },
-            [&](index_t eq, const Eigen::Matrix<real, 1, 1>& s) {
-                pressure_rhs_[eq] = s[0];
-                fem::apply_dirichlet_row(pressure_matrix_, eq, pressure_rhs_, free_surface_,
+                // p = 0 on the free surface: the pressure matrix's Dirichlet rows now, so that
+                // its preconditioner can be set up before the right-hand side exists (below).
+                pressure_lift_[eq] = 0;
+                fem::apply_dirichlet_row(pressure_matrix_, eq, pressure_lift_, free_surface_,
                                          surface_increment_);
             });
         report.assembly_seconds += clock.seconds();
+
+        // The pressure matrix is complete: its preconditioner is set up on this thread while
+        // the momentum predictor and the pressure right-hand side are computed by the others.
+        // hypre's setup is serial (solver-notes "Performance"), so on two threads this hides
+        // the shorter of the two.
         clock.restart();
-        // A new hierarchy/preconditioner per step; later Picard iterations change the matrix
-        // only through the geometry and keep it (update()).
-        if (it == 1)
-            pressure_solver_->setup(pressure_matrix_);
-        else
-            pressure_solver_->update(pressure_matrix_);
+        double momentum_seconds = 0, pressure_rhs_seconds = 0;
+        {
+            tbb::task_group overlap;
+            overlap.run([&] {
+                Stopwatch task_clock;
+                predict_momentum(report);
+                momentum_seconds = task_clock.seconds();
+                task_clock.restart();
+                assemble_pressure_rhs(dt, stabilised);
+                pressure_rhs_seconds = task_clock.seconds();
+            });
+            try {
+                // A new hierarchy/preconditioner per step; later Picard iterations change the
+                // matrix only through the geometry and keep it (update()).
+                if (it == 1)
+                    pressure_solver_->setup(pressure_matrix_);
+                else
+                    pressure_solver_->update(pressure_matrix_);
+            } catch (...) {
+                // The task refers to this frame: wait for it, and report the setup's failure
+                // rather than the task's.
+                try {
+                    overlap.wait();
+                } catch (...) {
+                }
+                throw;
+            }
+            overlap.wait();
+        }
+        report.momentum_seconds += momentum_seconds;
+        report.assembly_seconds += pressure_rhs_seconds;
+        report.solve_seconds += clock.seconds() - pressure_rhs_seconds;
+
+        clock.restart();
         // The first iteration starts from dp = 0, the later ones from the last iterate's dp.
         parallel_for(n, [&](index_t eq) {
             if (free_surface_[eq])
@@ -826,7 +864,9 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
             else if (it == 1)
                 dp_[eq] = params_.extrapolate ? dt * cloud.pressure_rate()[dofs_.node(eq)] : 0.0;
         });
+        Stopwatch solve_clock;
         const auto r = pressure_solver_->solve(pressure_rhs_, dp_, params_.pressure);
+        report.pressure_solve_seconds += solve_clock.seconds();
         parallel_for(n, [&](index_t eq) { p_[eq] = p_old_[eq] + dp_[eq]; });
         if (!r.converged)
             throw RuntimeFailure(

@@ -82,9 +82,13 @@ struct StepReport {
     int momentum_iterations = 0;
     int pressure_iterations = 0;
     double assembly_seconds = 0;
-    double solve_seconds = 0;           ///< all linear solves, setups included
+    /// All linear solves, setups included, as wall time: on two threads or more the pressure
+    /// setup runs beside the momentum solve and the pressure right-hand side, and only the
+    /// part of the two not hidden by the other counts.
+    double solve_seconds = 0;
     double momentum_seconds = 0;        ///< of which the momentum systems
     double pressure_setup_seconds = 0;  ///< of which the pressure preconditioner setups
+    double pressure_solve_seconds = 0;  ///< and the pressure iterations
     index_t pushed_out_of_walls = 0;    ///< particles put back onto a wall after the move
     index_t pushed_out_of_surfaces = 0; ///< particles put back above a sliding surface
     index_t basal_nodes = 0;            ///< active basal nodes (unknowns of the step)
@@ -201,6 +205,10 @@ private:
     /// Row eq of the node-major system from the three scalar matrices and the slip block,
     /// with the Dirichlet conditions eliminated.
     void fill_momentum_rows(index_t eq);
+    /// The momentum predictor v~ (v_pred_) from the node-major system.
+    void predict_momentum(StepReport& report);
+    /// The pressure equation's right-hand side (pressure_rhs_) from v~ and p^n.
+    void assemble_pressure_rhs(real dt, bool stabilised);
 
     FractionalStepParams params_;
     const model::MaterialTable& materials_;
@@ -232,6 +240,7 @@ private:
     Fields v_old_, v_iter_, v_pred_, v_new_, wall_velocity_, projection_, momentum_rhs_;
     Fields carry_velocity_;
     Field p_, p_old_, dp_, mass_, pressure_rhs_, surface_increment_, carry_sum_;
+    Field pressure_lift_; ///< the Dirichlet rows' part of pressure_rhs_
     std::vector<int> carry_count_;
     std::vector<BasalNode> basal_;
     std::vector<index_t> basal_slot_; ///< per equation: index into basal_, or invalid_index
