@@ -42,6 +42,7 @@ std::vector<model::NodeInit> nodes_to_add(const model::ParticleCloud& cloud, con
     const real long2 = (p.r_max * p.spacing) * (p.r_max * p.spacing);
     struct Candidate {
         real longest2;
+        real volume;
         index_t tet;
         bool surface;
     };
@@ -61,10 +62,16 @@ std::vector<model::NodeInit> nodes_to_add(const model::ParticleCloud& cloud, con
         if (surface && !any_quota) continue;
         const auto l = squared_edges(x[t[0]], x[t[1]], x[t[2]], x[t[3]]);
         const real longest2 = *std::max_element(l.begin(), l.end());
-        if (longest2 > long2) candidates.push_back({longest2, e, surface});
+        if (longest2 > long2)
+            candidates.push_back({longest2,
+                                  std::abs(signed_volume(x[t[0]], x[t[1]], x[t[2]], x[t[3]])), e,
+                                  surface});
     }
+    // Longest edge first; of the tets around one longest edge (equal keys), the largest.
     std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-        return a.longest2 > b.longest2 || (a.longest2 == b.longest2 && a.tet < b.tet);
+        if (a.longest2 != b.longest2) return a.longest2 > b.longest2;
+        if (a.volume != b.volume) return a.volume > b.volume;
+        return a.tet < b.tet;
     });
 
     std::vector<model::NodeInit> out;

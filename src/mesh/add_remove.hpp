@@ -32,9 +32,10 @@ struct AddRemoveCounts {
 
 /// New particles: one at the centroid of each kept tet with a moving node, no free-surface
 /// node and an edge longer than r_max h, unless the centroid is inside a solid or within h of
-/// a node already added (longest tets first). Velocity and pressure are the P1 interpolation at the
-/// centroid; the material is the most common among the tet's moving nodes (lowest id on a tie).
-/// Tets with a free-surface node qualify too, up to `surface_quota` of their material.
+/// a node already added (longest tets first; of the tets around one longest edge, the largest).
+/// Velocity and pressure are the P1 interpolation at the centroid; the material is the most common
+/// among the tet's moving nodes (lowest id on a tie). Tets with a free-surface node qualify too, up
+/// to `surface_quota` of their material.
 [[nodiscard]] std::vector<model::NodeInit> nodes_to_add(const model::ParticleCloud& cloud,
                                                         const TetMesh& mesh,
                                                         const model::Solids& solids,
