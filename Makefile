@@ -47,6 +47,7 @@ bench: build
 	$(BUILD)/bench/frana_bench_mesh
 	$(BUILD)/bench/frana_bench_solvers
 	$(BUILD)/bench/frana_bench_step
+	$(BUILD)/bench/frana_bench_step 20 0.01 1,2 0 2
 
 # Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer, in a Debug build of its own.
 asan: deps

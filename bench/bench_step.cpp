@@ -1,7 +1,8 @@
 // Whole PFEM steps of a 3D dam break with ~100k nodes (DESIGN.md section 9): microseconds per
 // node-step, split into tessellation (remesh: Delaunay, alpha shape, boundary), assembly,
 // linear solves and the rest (add/remove particles, bookkeeping), at 1 and 2 threads.
-// Usage: frana_bench_step [steps = 20] [spacing = 0.01] [threads = 1,2] [pressure tolerance]
+// Usage: frana_bench_step [steps = 20] [spacing = 0.01] [threads = 1,2] [pressure tolerance, 0:
+// the default] [materials = 1; 2: the lower half of the column tagged as a second material]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -24,18 +25,30 @@
 namespace {
 using namespace frana;
 
-model::CaseSpec dam_break(real h) {
+/// The column; with two materials its lower half is a second material of the same properties
+/// under another name: the same flow, so the difference in cost is the per-node tags' (mixed
+/// elements, per-material laws and bookkeeping).
+model::CaseSpec dam_break(real h, int materials) {
     model::CaseSpec spec;
     spec.info.name = "bench_dam_break";
     spec.numerics.spacing = h;
     spec.time.dt = 5e-4;
     spec.materials.add({.name = "water", .density = 1000, .viscosity = 1e-3});
+    if (materials > 1) spec.materials.add({.name = "water_b", .density = 1000, .viscosity = 1e-3});
     model::Wall tank;
     tank.geometry = model::BoxWall{model::Box{Vec3::Zero(), Vec3(1.6, 0.35, 1.0)}, true};
     spec.walls.push_back(tank);
+    const real split = materials > 1 ? 0.4 : 0.0;
+    if (materials > 1) {
+        model::Block lower;
+        lower.material = 1;
+        lower.shape = model::Box{Vec3::Zero(), Vec3(0.35, 0.35, split)};
+        lower.lattice = model::Lattice::jittered;
+        spec.blocks.push_back(lower);
+    }
     model::Block water;
     water.material = 0;
-    water.shape = model::Box{Vec3::Zero(), Vec3(0.35, 0.35, 0.8)};
+    water.shape = model::Box{Vec3(0, 0, split), Vec3(0.35, 0.35, 0.8)};
     water.lattice = model::Lattice::jittered;
     spec.blocks.push_back(water);
     return spec;
@@ -48,10 +61,10 @@ double cpu_seconds() {
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
-void run(int threads, int steps, real h, real pressure_tolerance) {
+void run(int threads, int steps, real h, real pressure_tolerance, int materials) {
     const ThreadLimit limit(threads);
     omp_set_num_threads(threads);
-    const model::CaseSpec spec = dam_break(h);
+    const model::CaseSpec spec = dam_break(h, materials);
     model::ParticleCloud cloud = model::seed_particles(spec);
     const model::Solids solids = model::case_solids(spec);
     mesh::Mesher mesher(mesh::mesher_params(spec.numerics, threads));
@@ -131,8 +144,10 @@ int main(int argc, char** argv) {
     std::stringstream list(argc > 3 ? argv[3] : "1,2");
     for (std::string t; std::getline(list, t, ',');) thread_counts.push_back(std::atoi(t.c_str()));
     const frana::real tolerance = argc > 4 ? std::atof(argv[4]) : 0;
+    const int materials = argc > 5 ? std::atoi(argv[5]) : 1;
     std::printf(
-        "3D dam break (0.35 x 0.35 x 0.8 m column in a 1.6 m tank), h = %g m, dt = 5e-4 s\n", h);
+        "3D dam break (0.35 x 0.35 x 0.8 m column in a 1.6 m tank), h = %g m, dt = 5e-4 s%s\n", h,
+        materials > 1 ? ", lower half of the column a second material" : "");
     if (tolerance > 0) std::printf("pressure tolerance %g\n", tolerance);
-    for (int threads : thread_counts) run(threads, steps, h, tolerance);
+    for (int threads : thread_counts) run(threads, steps, h, tolerance, materials);
 }

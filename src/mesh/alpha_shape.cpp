@@ -42,8 +42,9 @@ void classify_tets(std::span<const Vec3> x, std::span<const model::Flags> flags,
 
     // Pass 1: every criterion but the sliver one; sum the volumes of the survivors.
     using Sum = std::pair<real, std::size_t>;
-    const Sum total = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, n), Sum{0, 0},
+    // Deterministic: the same chunks summed in the same order in every run.
+    const Sum total = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<std::size_t>(0, n, 4096), Sum{0, 0},
         [&](const tbb::blocked_range<std::size_t>& r, Sum acc) {
             for (std::size_t e = r.begin(); e != r.end(); ++e) {
                 const Tet& t = mesh.tets[e];

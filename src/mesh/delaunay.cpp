@@ -1,6 +1,10 @@
 // The only translation unit that includes CGAL.
 #include "mesh/delaunay.hpp"
 
+#include <algorithm>
+#include <array>
+#include <vector>
+
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
@@ -8,6 +12,8 @@
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "core/error.hpp"
 
@@ -84,12 +90,101 @@ std::vector<std::pair<K::Point_3, index_t>> to_cgal(std::span<const Vec3> points
     return out;
 }
 
+/// Buffers of canonical_order, kept from step to step (no new pages once large enough).
+struct Renumbering {
+    /// A tet in its bucket (that of its lowest vertex): its other three vertices, in the
+    /// tet's order, and its index before the renumbering.
+    struct Entry {
+        std::array<index_t, 3> rest;
+        index_t tet;
+        [[nodiscard]] std::array<index_t, 3> key() const {
+            return {rest[0], std::min(rest[1], rest[2]), std::max(rest[1], rest[2])};
+        }
+    };
+    std::vector<Entry> entries;
+    std::vector<Tet> tets;
+    std::vector<std::array<index_t, 4>> neighbours;
+    std::vector<index_t> bucket_end, rank;
+};
+
+/// CGAL's parallel insertion yields the same tets in every run (the Delaunay tessellation of a
+/// point set is unique: CGAL's symbolic perturbation settles the cospherical cases whatever the
+/// insertion order), but in an order of its own each time, and every sum over the tets then
+/// rounds differently: two runs of one case on two threads parted in the 16th digit of the
+/// kept volume before the first step. This puts the tets in an order that depends on the
+/// tessellation only: each tet's vertices from the lowest particle index up (the last two
+/// swapped if that takes an odd permutation, so that the orientation stays), and the tets by
+/// their sorted vertices. A counting sort on the lowest vertex and a sort of each such bucket
+/// (about six tets) keep it linear: ~0.2 us per node on two threads (bench_step).
+void canonical_order(TetMesh& mesh, std::size_t points, Renumbering& r) {
+    const std::size_t n = mesh.tets.size();
+    // Each tet's vertices (and the neighbours opposite them) in canonical order, in place.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& range) {
+        for (std::size_t e = range.begin(); e != range.end(); ++e) {
+            const Tet t = mesh.tets[e];
+            const std::array<index_t, 4> across = mesh.neighbours[e];
+            std::array<int, 4> p{0, 1, 2, 3};
+            bool odd = false;
+            for (int i = 1; i < 4; ++i) // insertion sort of the four positions by particle
+                for (int j = i; j > 0 && t[p[j - 1]] > t[p[j]]; --j) {
+                    std::swap(p[j - 1], p[j]);
+                    odd = !odd;
+                }
+            if (odd) std::swap(p[2], p[3]);
+            for (int i = 0; i < 4; ++i) {
+                mesh.tets[e][i] = t[p[i]];
+                mesh.neighbours[e][i] = across[p[i]];
+            }
+        }
+    });
+    // Buckets by the lowest vertex (a counting sort), then each bucket by the other three.
+    r.bucket_end.assign(points, 0);
+    for (const Tet& t : mesh.tets) ++r.bucket_end[t[0]];
+    for (std::size_t v = 1; v < points; ++v) r.bucket_end[v] += r.bucket_end[v - 1];
+    r.entries.resize(n);
+    for (std::size_t e = n; e-- > 0;) { // filling each bucket from its end
+        const Tet& t = mesh.tets[e];
+        r.entries[--r.bucket_end[t[0]]] = {{t[1], t[2], t[3]}, static_cast<index_t>(e)};
+    }
+    // bucket_end[v] is now the start of bucket v.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points), [&](const auto& range) {
+        for (std::size_t v = range.begin(); v != range.end(); ++v) {
+            const auto first = r.entries.begin() + r.bucket_end[v];
+            const auto last =
+                v + 1 < points ? r.entries.begin() + r.bucket_end[v + 1] : r.entries.end();
+            std::sort(first, last, [](const Renumbering::Entry& a, const Renumbering::Entry& b) {
+                return a.key() < b.key();
+            });
+        }
+    });
+    r.rank.resize(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& range) {
+        for (std::size_t k = range.begin(); k != range.end(); ++k)
+            r.rank[r.entries[k].tet] = static_cast<index_t>(k);
+    });
+    r.tets.resize(n);
+    r.neighbours.resize(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& range) {
+        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+            const index_t e = r.entries[k].tet;
+            r.tets[k] = mesh.tets[e];
+            for (int i = 0; i < 4; ++i) {
+                const index_t f = mesh.neighbours[e][i];
+                r.neighbours[k][i] = f == invalid_index ? invalid_index : r.rank[f];
+            }
+        }
+    });
+    std::swap(mesh.tets, r.tets);
+    std::swap(mesh.neighbours, r.neighbours);
+}
+
 } // namespace
 
 struct Tessellator::Impl {
     std::unique_ptr<SequentialDelaunay> sequential;
     std::unique_ptr<ParallelDelaunay> parallel;
     std::unique_ptr<ParallelDelaunay::Lock_data_structure> locks;
+    Renumbering renumbering;
 };
 
 Tessellator::Tessellator() : impl_(std::make_unique<Impl>()) {}
@@ -108,6 +203,7 @@ void Tessellator::tessellate(std::span<const Vec3> points, std::span<const index
         // Range insertion sorts the points along a Hilbert curve first.
         impl_->sequential->insert(input.begin(), input.end());
         extract(*impl_->sequential, points, ids, mesh);
+        canonical_order(mesh, points.size(), impl_->renumbering);
         return;
     }
     Eigen::AlignedBox<real, 3> box;
@@ -120,6 +216,7 @@ void Tessellator::tessellate(std::span<const Vec3> points, std::span<const index
     impl_->parallel = std::make_unique<ParallelDelaunay>(K(), impl_->locks.get());
     impl_->parallel->insert(input.begin(), input.end());
     extract(*impl_->parallel, points, ids, mesh);
+    canonical_order(mesh, points.size(), impl_->renumbering);
 }
 
 } // namespace frana::mesh

@@ -266,11 +266,11 @@ void HypreCgAmg::set_vector(HYPRE_IJVector v, const real* values) {
     check(HYPRE_IJVectorAssemble(v), "HYPRE_IJVectorAssemble");
 }
 
-/// |b - A x|^2 and |b|^2, parallel over rows (TBB).
+/// |b - A x|^2 and |b|^2, parallel over rows (TBB), summed in the same order in every run.
 std::pair<real, real> residual_norms(const fem::CsrMatrix& A, std::span<const real> b,
                                      std::span<const real> x) {
     using Sums = std::pair<real, real>;
-    return tbb::parallel_reduce(
+    return tbb::parallel_deterministic_reduce(
         tbb::blocked_range<index_t>(0, A.rows, 4096), Sums{0, 0},
         [&](const tbb::blocked_range<index_t>& r, Sums s) {
             for (index_t i = r.begin(); i != r.end(); ++i) {

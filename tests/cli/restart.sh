@@ -3,6 +3,7 @@
 # - a run to T and a run to T/2 resumed to T give the same probes.csv and the same final
 #   state, bitwise, with one thread; a resumed run drops probes.csv rows after the checkpoint
 #   and a line cut by a crash, and the .pvd lists each time once;
+# - the same on two threads, whose runs are also bitwise the one-thread run's;
 # - SIGTERM mid-run (adaptive time step): exit 4, a line saying how to resume, a readable
 #   checkpoint, and the resumed run ends bitwise where an unbroken one does;
 # - a second signal stops at once and leaves only complete files;
@@ -44,6 +45,18 @@ check "the .pvd has every output time of the unbroken run" \
   [ -z "$(comm -23 <(grep -o 'timestep="[^"]*"' "$out/full/results.pvd" | sort) \
                    <(grep -o 'timestep="[^"]*"' "$out/half/results.pvd" | sort))" ]
 check "summary records the restart" grep -q '"resumed_from": 0.03' "$out/half/summary.json"
+
+# --- the same on two threads: the tets come out of the parallel Delaunay in a canonical order
+two() { "$frana" run "$@" --threads 2 --quiet; }
+two "$case_file" -o "$out/full_2" > "$out/full_2.log" 2>&1
+two "$case_file" -o "$out/half_2" --end-time 0.03 > "$out/half_2.log" 2>&1
+two "$case_file" -o "$out/half_2" --restart > "$out/resume_2.log" 2>&1
+check "2 threads: resumed probes.csv is the unbroken run's, byte for byte" \
+  cmp -s "$out/full_2/probes.csv" "$out/half_2/probes.csv"
+check "2 threads: final state bitwise equal (last .vtu)" \
+  cmp -s "$(last_vtu "$out/full_2")" "$(last_vtu "$out/half_2")"
+check "2 threads: probes.csv is the 1-thread run's, byte for byte" \
+  cmp -s "$out/full/probes.csv" "$out/full_2/probes.csv"
 check "summary counts all steps" grep -q '"steps": 60' "$out/half/summary.json"
 
 # --- SIGTERM, adaptive time step ---------------------------------------------------------------

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "core/parallel.hpp"
 #include "sim/Simulation.hpp"
 #include "sim/initial_state.hpp"
 
@@ -30,6 +31,7 @@ inline std::filesystem::path test_output(const std::string& name) {
 
 inline CaseRun run_case(const std::filesystem::path& case_file, const std::string& name,
                         std::optional<real> end_time = std::nullopt, int threads = 2) {
+    const ThreadLimit limit(threads); // as `frana run --threads` does: TBB would use every core
     const auto out = test_output(name);
     std::filesystem::remove_all(out);
     auto state = sim::build_initial_state(case_file, threads);

@@ -118,23 +118,24 @@ TEST_F(ReservoirSlide, WaveRunsUpTheFarFlankAboveTheStillLevel) {
     EXPECT_GT(far_flank - still, h);
 }
 
-/// Runs the case twice to `end` on `threads` threads and compares the envelopes they leave: the
-/// wetted area (sum of the basal areas of the wetted nodes) and the highest water surface to the
-/// bit, and every row of the arrays they come from. The envelope sums its pieces in a fixed order
-/// (docs/envelope.md), so a difference is the runs' own.
-void expect_same_envelope(int threads, real end) {
+/// Runs the case to `end` on threads[0], then on threads[1] threads, and compares the envelopes
+/// they leave: the wetted area (sum of the basal areas of the wetted nodes) and the highest water
+/// surface to the bit, and every row of the arrays they come from. The envelope sums its pieces
+/// in a fixed order (docs/envelope.md), so a difference is the runs' own.
+void expect_same_envelope(std::array<int, 2> threads, real end) {
     std::vector<io::EnvelopeData> e;
-    for (const char* run : {"a", "b"}) {
-        const std::string name = "reservoir_slide_" + std::to_string(threads) + "_threads_" + run;
-        const CaseRun r = run_case(case_file(), name, end, threads);
+    for (int run = 0; run < 2; ++run) {
+        const std::string name = "reservoir_slide_" + std::to_string(threads[0]) + "_" +
+                                 std::to_string(threads[1]) + "_threads_" + "ab"[run];
+        const CaseRun r = run_case(case_file(), name, end, threads[run]);
         ASSERT_EQ(r.summary.status, "completed") << r.summary.failure;
         e.push_back(io::read_envelope(test_output(name) / "envelope.h5"));
     }
     const Wetted a = wetted(e[0]), b = wetted(e[1]);
-    std::printf("%d thread(s): wetted area %.17g / %.17g m2 (%ld / %ld nodes), max surface "
+    std::printf("%d / %d thread(s): wetted area %.17g / %.17g m2 (%ld / %ld nodes), max surface "
                 "%.17g / %.17g m\n",
-                threads, a.area, b.area, static_cast<long>(a.nodes), static_cast<long>(b.nodes),
-                a.max_surface, b.max_surface);
+                threads[0], threads[1], a.area, b.area, static_cast<long>(a.nodes),
+                static_cast<long>(b.nodes), a.max_surface, b.max_surface);
     EXPECT_GT(a.nodes, 0);
     EXPECT_EQ(a.area, b.area);
     EXPECT_EQ(a.max_surface, b.max_surface);
@@ -154,21 +155,20 @@ void expect_same_envelope(int threads, real end) {
 // (the gauge in front of the slide peaks at 0.4 s), to keep the test's time.
 constexpr real repeat_end = 0.35;
 
-// Not met: two runs on 2 threads to 0.35 s left wetted areas of 1.0383746538223546 and
-// 1.0383746542083125 m2 (1035 nodes both) and highest water surfaces of 0.22735738751426379 and
-// 0.231061790413818 m (another pair: 1.0372788343190449 and 1.0381901450634166 m2, 1034 and
-// 1035 nodes). The runs part before the first step: `frana prepare` on 2 threads gives initial
-// kept volumes that differ in the 16th digit from run to run (gravel 0.014283109716879044,
-// ...024, ...006 m3), the kept tets coming out of the parallel Delaunay (src/mesh/delaunay.cpp,
-// CGAL's Parallel_tag) in an order of their own each time; the gravel front then differs in the
-// 14th digit at step 2 and the node count from step 58 (t = 0.145 s). On one thread the runs
-// agree to the bit (the next test).
-TEST_F(ReservoirSlide, DISABLED_EnvelopeIsTheSameToTheBitInTwoRunsOnTwoThreads) {
-    expect_same_envelope(2, repeat_end);
+// Two threads: CGAL's parallel Delaunay hands out the tets in an order of its own each run, which
+// src/mesh/delaunay.cpp puts in a canonical one; before that, two runs parted in the 16th digit of
+// the kept volume before the first step, and by t = 0.35 s their wetted areas differed by 4e-10 m2
+// and their highest water surfaces by 4 mm.
+TEST_F(ReservoirSlide, EnvelopeIsTheSameToTheBitInTwoRunsOnTwoThreads) {
+    expect_same_envelope({2, 2}, repeat_end);
 }
 
 TEST_F(ReservoirSlide, EnvelopeIsTheSameToTheBitInTwoRunsOnOneThread) {
-    expect_same_envelope(1, repeat_end);
+    expect_same_envelope({1, 1}, repeat_end);
+}
+
+TEST_F(ReservoirSlide, EnvelopeIsTheSameToTheBitOnOneAndOnTwoThreads) {
+    expect_same_envelope({1, 2}, repeat_end);
 }
 
 // The bound: each material's kept volume within 3 % of its start. Not met: three runs on

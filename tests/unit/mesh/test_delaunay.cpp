@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/error.hpp"
 #include "fixtures.hpp"
 #include "mesh/boundary.hpp"
@@ -76,6 +78,53 @@ TEST(Delaunay, NeighboursAreMutualAndHullFacesHaveNone) {
         }
     // The hull of the cube is its 6 faces of 4x4 squares, two triangles each.
     EXPECT_EQ(hull, 6U * 16U * 2U);
+}
+
+// The tets come out in an order of the tessellation's own, whatever the order of insertion and
+// the thread count (CGAL's parallel insertion orders them differently in every run): each
+// tet's vertices from the lowest up (orientation kept), the tets by their sorted vertices, and
+// the neighbour across face i still opposite vertex i. On the regular lattice, whose cospherical
+// cubes the symbolic perturbation splits, and on a jittered one.
+TEST(Delaunay, TheSameTetsInTheSameOrderWhateverTheThreadsAndTheInsertionOrder) {
+    for (auto lattice : {frana::model::Lattice::cubic, frana::model::Lattice::jittered}) {
+        auto cloud = ft::cube_cloud(1.0, 0.1, lattice);
+        const auto x = cloud.position();
+        std::vector<index_t> ids = all_ids(cloud);
+        fm::Tessellator t;
+        fm::TetMesh reference;
+        t.tessellate(x, ids, 1, reference);
+        for (std::size_t e = 0; e < reference.tets.size(); ++e) {
+            const auto& v = reference.tets[e];
+            ASSERT_LT(v[0], v[1]);
+            ASSERT_LT(v[1], std::min(v[2], v[3]));
+            ASSERT_GT(fm::signed_volume(x[v[0]], x[v[1]], x[v[2]], x[v[3]]), 0.0);
+            const auto sorted = [](frana::Tet q) {
+                std::sort(q.begin(), q.end());
+                return q;
+            };
+            if (e > 0) {
+                ASSERT_LT(sorted(reference.tets[e - 1]), sorted(v));
+            }
+            for (int i = 0; i < 4; ++i) {
+                const index_t nb = reference.neighbours[e][i];
+                if (nb == frana::invalid_index) continue;
+                const auto& w = reference.tets[nb];
+                for (int j = 0; j < 4; ++j) {
+                    if (j != i) {
+                        ASSERT_NE(std::find(w.begin(), w.end(), v[j]), w.end());
+                    }
+                }
+                ASSERT_EQ(std::find(w.begin(), w.end(), v[i]), w.end());
+            }
+        }
+        std::reverse(ids.begin(), ids.end());
+        for (int threads : {1, 2, 2}) {
+            fm::TetMesh m;
+            t.tessellate(x, ids, threads, m);
+            EXPECT_EQ(m.tets, reference.tets) << threads << " thread(s)";
+            EXPECT_EQ(m.neighbours, reference.neighbours) << threads << " thread(s)";
+        }
+    }
 }
 
 TEST(Delaunay, RejectsTooFewNaNDuplicateAndCoplanarPoints) {
