@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "core/parallel.hpp"
 #include "sim/Simulation.hpp"
 #include "sim/initial_state.hpp"
@@ -27,6 +29,15 @@ struct CaseRun {
 
 inline std::filesystem::path test_output(const std::string& name) {
     return std::filesystem::path(FRANA_TEST_OUTPUT_DIR) / name;
+}
+
+/// The name (for run_case, test_output) of a run that the tests of one suite share:
+/// `name`/the running test. CTest runs every test in a process of its own, two at a time, so
+/// the tests of a suite each make the run, and in one folder they would remove and rewrite
+/// each other's files (a probes.csv cut short read as NaN fronts).
+inline std::string shared_run_name(const std::string& name) {
+    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    return name + "/" + (test != nullptr ? test->name() : "run");
 }
 
 inline CaseRun run_case(const std::filesystem::path& case_file, const std::string& name,

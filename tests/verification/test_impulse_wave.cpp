@@ -68,14 +68,15 @@ std::vector<std::vector<real>> read_columns(const std::filesystem::path& file,
 
 const Wave& wave() {
     static const Wave w = [] {
+        const std::string name = ft::shared_run_name("impulse_wave");
         const auto run = ft::run_case(std::filesystem::path(FRANA_SOURCE_DIR) /
                                           "cases/lab/impulse_wave/case.toml",
-                                      "impulse_wave", 1.5);
+                                      name, 1.5);
         Wave r;
         r.gravel_volume = run.volume_change(0);
         r.water_volume = run.volume_change(1);
-        const auto c = read_columns(ft::test_output("impulse_wave") / "probes.csv",
-                                    {"time", "g1", "g2", "g3", "g4"});
+        const auto c =
+            read_columns(ft::test_output(name) / "probes.csv", {"time", "g1", "g2", "g3", "g4"});
         for (std::size_t k = 0; k < 4; ++k) {
             const auto& z = c[k + 1];
             std::size_t best = 0;
@@ -92,11 +93,10 @@ const Wave& wave() {
         const real speed = std::sqrt(g * (d + 0.5 * (r.amplitude[1] + r.amplitude[3])));
         const auto script =
             std::filesystem::path(FRANA_SOURCE_DIR) / "tests/verification/plots/impulse_wave.gp";
-        const std::string command =
-            fmt::format("gnuplot -e \"folder='{}'; t3={}; t4={}\" {} 2>/dev/null",
-                        ft::test_output("impulse_wave").string(),
-                        r.time[1] + (distance[2] - distance[1]) / speed,
-                        r.time[1] + (distance[3] - distance[1]) / speed, script.string());
+        const std::string command = fmt::format(
+            "gnuplot -e \"folder='{}'; t3={}; t4={}\" {} 2>/dev/null",
+            ft::test_output(name).string(), r.time[1] + (distance[2] - distance[1]) / speed,
+            r.time[1] + (distance[3] - distance[1]) / speed, script.string());
         if (std::system(command.c_str()) != 0)
             std::printf("no plot: gnuplot failed or is missing\n");
         return r;

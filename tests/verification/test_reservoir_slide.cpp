@@ -74,7 +74,7 @@ public:
     /// The run to the case's end time, shared by the tests of the suite.
     static const CaseRun& run() {
         static const CaseRun r = [] {
-            CaseRun c = run_case(case_file(), "reservoir_slide");
+            CaseRun c = run_case(case_file(), shared_run_name("reservoir_slide"));
             std::printf("reservoir slide: %ld steps to t = %.3f s, %.1f s, %.1f us per node-step\n",
                         static_cast<long>(c.summary.steps), c.summary.end_time,
                         c.summary.wall_seconds, c.summary.us_per_node_step());
@@ -82,7 +82,7 @@ public:
         }();
         return r;
     }
-    static fsys::path out() { return test_output("reservoir_slide"); }
+    static fsys::path out() { return test_output(shared_run_name("reservoir_slide")); }
 };
 
 // The wave wets the far flank above the still level. The run-up probe is laid across the 30 deg
