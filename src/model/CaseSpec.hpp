@@ -53,8 +53,8 @@ struct NumericsSpec {
     /// the Picard iteration it is explicit central convection, and the iteration diverged on a
     /// spreading mass (docs/basal-slip.md).
     bool basal_convection = false;
-    /// Start each step's iterations from the last step's rates (v^n + dt a^n, dt dp^n/dt)
-    /// rather than from v^n and dp = 0 (FractionalStepParams::extrapolate).
+    /// Start each step's Picard iterations from v^n + dt a^n rather than from v^n
+    /// (FractionalStepParams::extrapolate).
     bool extrapolate = true;
     std::string scheme = "fractional_step";
     /// c of the incremental scheme's pressure stabilisation tau = (c rho/dt + ...)^-1

@@ -21,8 +21,9 @@ struct NodeInit {
     Vec3 normal = Vec3::Zero(); ///< outward unit normal of the solid, for wall/basal nodes
     index_t boundary = invalid_index; ///< 0-based wall / basal surface id, for wall/basal nodes
     real area = 0; ///< tributary area on its surface, m2, for basal nodes (0 for the others)
-    /// Rates of change over the last step, (v^n - v^n-1)/dt and (p^n - p^n-1)/dt: the solver
-    /// starts its iterations from their extrapolation. Zero for a node not yet solved.
+    /// Rates of change over the last step, (v^n - v^n-1)/dt and (p^n - p^n-1)/dt. The solver
+    /// starts its Picard iterations from v^n + dt a^n; the pressure rate is a record of the
+    /// step (state files keep it), not a start. Zero for a node not yet solved.
     Vec3 acceleration = Vec3::Zero();
     real pressure_rate = 0;
 };

@@ -389,6 +389,43 @@ void FractionalStep::classify_basal_nodes(const model::ParticleCloud& cloud, rea
     }
 }
 
+/// The mass each slipping basal node carries of the particles in contact with the surface: each
+/// moving node that shares a kept tet with a basal node spreads its mass rho V_b (V_b its nodal
+/// volume) over the basal nodes it touches, in proportion to the tets it shares with each. On a
+/// sheet one particle thick that is the sheet's weight; under a thicker mass, the first layer's,
+/// below what p gives there. Without it the friction threshold of a basal node on the free
+/// surface was zero: the rim of a sand block held by phi_b = 30 deg on a 20 deg slope ran off
+/// downslope as a sheet at 0.5 m/s (tests/verification/test_basal_slip.cpp).
+void FractionalStep::weigh_basal_contacts(const model::ParticleCloud& cloud) {
+    if (basal_.empty()) return;
+    const index_t n = dofs_.size();
+    const auto is_basal = [&](index_t eq) {
+        return cloud.has(dofs_.node(eq), model::NodeFlag::basal);
+    };
+    contacts_.assign(static_cast<std::size_t>(n), 0);
+    parallel_for(n, [&](index_t eq) {
+        if (fixed_[eq]) return;
+        int c = 0;
+        for (index_t slot : pattern_.row_slots(eq))
+            for (index_t other : pattern_.tet_equations(slot / 4)) c += is_basal(other) ? 1 : 0;
+        contacts_[eq] = c;
+    });
+    const auto volume = cloud.volume();
+    const auto mat = cloud.material();
+    parallel_for(static_cast<index_t>(basal_.size()), [&](index_t b) {
+        BasalNode& node = basal_[b];
+        node.contact_weight = 0;
+        if (node.wall) return;
+        for (index_t slot : pattern_.row_slots(node.eq))
+            for (index_t other : pattern_.tet_equations(slot / 4)) {
+                if (fixed_[other] || contacts_[other] == 0) continue;
+                const index_t particle = dofs_.node(other);
+                node.contact_weight +=
+                    materials_[mat[particle]].density * volume[particle] / contacts_[other];
+            }
+    });
+}
+
 void FractionalStep::update_slip_blocks() {
     const real penalty = params_.penalty;
     const real ns = params_.slip_regularisation;
@@ -436,10 +473,20 @@ void FractionalStep::update_slip_blocks() {
         }
         viscous /= pairs;
         tan_phi /= pairs;
-        // p+ tan(phi_b) (1 - exp(-N_s u)) / u, whose limit at u -> 0 is p+ tan(phi_b) N_s.
+        // The normal stress of the friction threshold: p, and at a basal node on the free
+        // surface (p = 0 by the Dirichlet condition: the rim of a mass, a sheet a particle or
+        // two thick) at least the weight the particles touching it rest on it with
+        // (contact_weight), normal to the surface, over its tributary area.
+        real normal_stress = std::max(p_[eq], 0.0);
+        if (free_surface_[eq] && node.area > 0)
+            normal_stress =
+                std::max(normal_stress,
+                         node.contact_weight * std::abs(params_.gravity.dot(node.n)) / node.area);
+        // sigma_n tan(phi_b) (1 - exp(-N_s u)) / u, whose limit at u -> 0 is
+        // sigma_n tan(phi_b) N_s.
         const real x = ns * u;
         const real threshold = x > 1e-12 ? -std::expm1(-x) / u : ns;
-        const real slip = viscous + std::max(p_[eq], 0.0) * tan_phi * threshold;
+        const real slip = viscous + normal_stress * tan_phi * threshold;
         node.block = node.area * (penalty * nn + slip * (Eigen::Matrix3d::Identity() - nn));
     });
 }
@@ -648,13 +695,14 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
             wall_velocity_[i][eq] = moving_wall ? walls_[cloud.boundary()[node]].velocity[i] : 0.0;
     });
     classify_basal_nodes(cloud, mesh.h);
+    weigh_basal_contacts(cloud);
     carry_state_to_new_nodes(cloud);
     if (!params_.basal_convection) transport_eulerian_velocities(cloud, mesh, dt);
     build_momentum_pattern();
-    // The iterations start from the state extrapolated with the last step's rates: the
-    // velocity v^n + dt a^n (the mesh of the first iteration then sits within O(dt^2) of the
-    // converged one, and a smooth flow meets picard_tol in one iteration), the pressure
-    // increment dt dp^n/dt.
+    // The iterations start from the velocity extrapolated with the last step's rate,
+    // v^n + dt a^n: the mesh of the first iteration then sits within O(dt^2) of the converged
+    // one, and a smooth flow meets picard_tol in one iteration. The pressure increment starts
+    // from zero (see the pressure solve below).
     if (params_.extrapolate) {
         const auto a = cloud.acceleration();
         parallel_for(n, [&](index_t eq) {
@@ -858,11 +906,18 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
 
         clock.restart();
         // The first iteration starts from dp = 0, the later ones from the last iterate's dp.
+        // Not from the last step's increment: the solve stops at a residual relative to the
+        // right-hand side, which a smooth error hardly shows (its Laplacian is small), so an
+        // error of the last increment that the start carries over is kept and added again at
+        // every step. The dam break at h = L/25 then had -3 kPa at the bottom of the back wall at
+        // t = 0.14 s where the exact solve gives +2.3 kPa, and at L/35 the error grew until
+        // the run diverged (t = 0.174 s); from dp = 0 it takes no more iterations
+        // (bench_step: 21 per step either way).
         parallel_for(n, [&](index_t eq) {
             if (free_surface_[eq])
                 dp_[eq] = -p_old_[eq];
             else if (it == 1)
-                dp_[eq] = params_.extrapolate ? dt * cloud.pressure_rate()[dofs_.node(eq)] : 0.0;
+                dp_[eq] = 0.0;
         });
         Stopwatch solve_clock;
         const auto r = pressure_solver_->solve(pressure_rhs_, dp_, params_.pressure);

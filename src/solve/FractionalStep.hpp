@@ -55,9 +55,9 @@ struct FractionalStepParams {
     /// Predictor with p^n and a solve for the increment, stabilised by the projection term
     /// below. false: the seed's non-incremental form (no pressure in the predictor).
     bool incremental = true;
-    /// Start the Picard iterations from v^n + dt a^n and the pressure solve from dt dp^n/dt
-    /// (the last step's rates, ParticleCloud::acceleration and pressure_rate); false: from v^n
-    /// and dp = 0.
+    /// Start the Picard iterations from v^n + dt a^n (the last step's rate,
+    /// ParticleCloud::acceleration); false: from v^n. The pressure increment starts from 0
+    /// either way (FractionalStep::advance says why).
     bool extrapolate = true;
     /// Pressure stabilisation of the incremental form, tau (L p - D_w pi) with pi the nodal
     /// projection of grad p^n and tau = (c rho / dt + 4 mu / h^2 + 2 rho |v| / h)^-1; this
@@ -66,12 +66,10 @@ struct FractionalStepParams {
     /// within 2 % and its wall pressure smoother than without (docs/solver-notes.md).
     real stabilisation = 10.0;
     SolveControls momentum{1e-8, 5000};
-    /// 1e-4 of the right-hand side (the divergence of the predicted velocity), from the
-    /// extrapolated start: the state of bench_step's dam break after 10 steps agrees with
-    /// 1e-6's to 7 digits (mean |v|, p, z) with 24 pressure iterations per step instead of 39
-    /// (1e-5: 32); the Koshizuka-Oka dam break to T = 3 keeps its volume to 0.01 % of 1e-6's,
-    /// and its front stays within the two runs' scatter. (Before the extrapolated start:
-    /// 1e-6 took 46 iterations, 1e-8 67.)
+    /// 1e-4 of the right-hand side (the divergence of the predicted velocity), from dp = 0:
+    /// the Koshizuka-Oka dam break at h = L/25 has the pressure of the 1e-8 solve at the
+    /// bottom of the back wall within 0.2 % at t = 0.14 s (2,299 against 2,303 Pa) with 6.8
+    /// iterations per step instead of 24, bench_step 21 per step.
     SolveControls pressure{1e-4, 5000};
 };
 
@@ -176,6 +174,7 @@ private:
         bool wall = false;   ///< a node of a free-slip wall: no tangential traction
         Eigen::Matrix3d block = Eigen::Matrix3d::Zero(); ///< K_slip of the iteration
         Vec3 convection = Vec3::Zero(); ///< (grad v) v of the iterate: K_c v per unit mass
+        real contact_weight = 0; ///< mass of the particles resting on it, kg (weigh_basal_contacts)
     };
 
     void carry_state_to_new_nodes(const model::ParticleCloud& cloud);
@@ -198,6 +197,8 @@ private:
     /// Classifies the step's basal and free-slip wall nodes: slipping ones get a BasalNode,
     /// no-slip ones are Dirichlet (velocity 0).
     void classify_basal_nodes(const model::ParticleCloud& cloud, real h);
+    /// BasalNode::contact_weight of every slipping basal node.
+    void weigh_basal_contacts(const model::ParticleCloud& cloud);
     /// K_slip of every slipping basal node from the iterate (v_iter_, p_, tet_).
     void update_slip_blocks();
     /// The pattern of the node-major momentum system of the step.
@@ -242,6 +243,7 @@ private:
     Field p_, p_old_, dp_, mass_, pressure_rhs_, surface_increment_, carry_sum_;
     Field pressure_lift_; ///< the Dirichlet rows' part of pressure_rhs_
     std::vector<int> carry_count_;
+    std::vector<int> contacts_; ///< per equation: (tet, basal vertex) pairs of a moving node
     std::vector<BasalNode> basal_;
     std::vector<index_t> basal_slot_; ///< per equation: index into basal_, or invalid_index
     std::vector<real> system_rhs_, system_solution_, dirichlet_value_;

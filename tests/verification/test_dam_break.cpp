@@ -18,6 +18,8 @@
 #include <fmt/format.h>
 
 #include "io/case_toml.hpp"
+#include "io/vtk_output.hpp"
+#include "model/flags.hpp"
 #include "sim/Simulation.hpp"
 #include "sim/initial_state.hpp"
 
@@ -85,7 +87,13 @@ class DamBreak : public ::testing::Test {
 public:
     static constexpr real L = 0.146, g = 9.81;
     static real time_scale() { return std::sqrt(2 * g / L); } // T = t * time_scale
-    static fsys::path out() { return fsys::path(FRANA_TEST_OUTPUT_DIR) / "dam_break"; }
+    /// dam_break/TEST: CTest runs each test of the suite, and so the case, in a process of
+    /// its own; in one folder they would rewrite each other's files.
+    static fsys::path out() {
+        const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+        return fsys::path(FRANA_TEST_OUTPUT_DIR) / "dam_break" /
+               (test != nullptr ? test->name() : "run");
+    }
 
     /// The run, shared by the tests of the suite.
     static const frana::sim::RunSummary& run() {
@@ -181,6 +189,48 @@ TEST(DamBreakHalfStepNightly, VolumeWithinTwoPercentUpToT3) {
                 100 * worst, 100 * (summary.volume_end.at(0) / summary.volume_start.at(0) - 1));
     EXPECT_LT(worst, 0.02);
     EXPECT_NEAR(summary.volume_end.at(0) / summary.volume_start.at(0), 1.0, 0.02);
+}
+
+// The pressure behind the surge: at the back wall, where the water is slow once the column
+// has collapsed, the vertical pressure gradient between the bottom band (z < 0.02 m) and the
+// band at 0.10-0.12 m is rho (g + a_z), within 30 % of rho g for T >= 1.2 (the column's
+// deceleration; measured 1.03-1.17 from T = 1.4 on). It catches a pressure that drifts by a
+// smooth field the continuity equation does not see: with the pressure increment started from
+// the last step's, the ratio went from 0.85 (T = 0.7) to 3.8 (T = 1.4) and -4.7 (T = 1.7),
+// with -3.1 kPa at the bottom where the exact solve has +2.3 kPa (docs/solver-notes.md).
+TEST_F(DamBreak, PressureAtTheBackWallIsNearHydrostatic) {
+    run();
+    const auto steps = frana::io::read_pvd(out() / "results.pvd");
+    int checked = 0;
+    for (const auto& entry : steps) {
+        const real T = entry.time * time_scale();
+        if (T < 1.2) continue;
+        const auto file = entry.file.is_absolute() ? entry.file : out() / entry.file;
+        const auto v = frana::io::read_vtu(file);
+        real low = 0, mid = 0;
+        int nlow = 0, nmid = 0;
+        for (std::size_t i = 0; i < v.points.size(); ++i) {
+            const auto flags = static_cast<frana::model::Flags>(v.flags[i]);
+            if (!frana::model::has(flags, frana::model::NodeFlag::active) ||
+                frana::model::is_fixed(flags) || v.points[i].x() >= 0.02)
+                continue;
+            const real z = v.points[i].z();
+            if (z < 0.02) {
+                low += v.pressure[i];
+                ++nlow;
+            } else if (z >= 0.10 && z < 0.12) {
+                mid += v.pressure[i];
+                ++nmid;
+            }
+        }
+        ASSERT_GT(nlow, 0) << "T = " << T;
+        ASSERT_GT(nmid, 0) << "T = " << T;
+        const real ratio = (low / nlow - mid / nmid) / 0.1 / (1000 * g);
+        std::printf("T = %.2f: -dp/dz at the back wall = %.3f rho g\n", T, ratio);
+        EXPECT_NEAR(ratio, 1.0, 0.3) << "T = " << T;
+        ++checked;
+    }
+    EXPECT_GE(checked, 5);
 }
 
 // Not met yet (docs/solver-notes.md): at L/25 the front runs +8 % (T = 0.77) to +18 %
