@@ -10,12 +10,14 @@
 // which decays over about H from each end: the profile is read at the middle, 3 H from them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -361,10 +363,14 @@ namespace {
 
 /// The 45 degree chute of the thesis (chapter 6.1, Fig. 6.3; cases/lab/chute45 at its quick
 /// spacing): the runout at t = 0.8 s grows with the slip length and h_slip = 0 gives the
-/// shortest. Measured: fronts at 0.50, 0.62, 0.69, 0.79 m for h_slip = 0, 0.02, 0.04, 0.08 m.
+/// shortest. The runout is where the mass ends: the x below which 99 % of its kept volume lies.
+/// The farthest node alone is one particle of the fringe and scatters by 0.1-0.2 m between
+/// runs that differ in round-off: 0.49, 0.51, 0.71, 0.66 m in one run, out of order, against
+/// 0.368, 0.410, 0.439, 0.447 m for the 99 % front (the basal friction makes the runout
+/// saturate in h_slip beyond 0.04 m).
 /// The volume bound (3 %) is not met and not asserted: the mass thins into a sheet about
-/// one spacing thick and loses 46-51 % of its kept volume by then, with no-slip walls as well
-/// (docs/basal-slip.md). Four runs of about 2 minutes: nightly.
+/// one spacing thick and loses 13-26 % of its kept volume by then (docs/basal-slip.md). Four
+/// runs of about 2 minutes: nightly.
 TEST(Chute45Nightly, RunoutGrowsWithTheSlipLength) {
     const auto source = std::filesystem::path(FRANA_SOURCE_DIR) / "cases/lab/chute45/case.toml";
     std::ifstream in(source);
@@ -379,15 +385,27 @@ TEST(Chute45Nightly, RunoutGrowsWithTheSlipLength) {
             t.replace(at, 13, fmt::format("h_slip = {}", hs));
         const std::string name = fmt::format("chute45_hs{}", static_cast<int>(100 * hs));
         auto run = run_case(write_case(name, t), name, 0.8);
-        real front = -1e9;
+        // The flow's front: the x below which 99 % of the kept volume lies (flying, isolated
+        // nodes carry none).
         const auto& c = run.cloud();
-        // The flow's front, as the front probe takes it: flying (isolated) nodes ahead of the
-        // sheet are spray, not runout.
+        std::vector<std::pair<real, real>> nodes; // x, nodal volume
+        real total = 0, farthest = -1e9;
         for (index_t i = 0; i < c.size(); ++i)
-            if (!c.is_fixed(i) && !c.has(i, frana::model::NodeFlag::isolated))
-                front = std::max(front, c.position()[i].x());
-        std::printf("chute45 h_slip = %.2f m: front %.3f m, volume %+.1f %%\n", hs, front,
-                    100 * run.volume_change());
+            if (!c.is_fixed(i) && c.has(i, frana::model::NodeFlag::active)) {
+                nodes.emplace_back(c.position()[i].x(), c.volume()[i]);
+                total += c.volume()[i];
+                farthest = std::max(farthest, c.position()[i].x());
+            }
+        std::sort(nodes.begin(), nodes.end());
+        real front = farthest, below = 0;
+        for (const auto& [x, v] : nodes)
+            if ((below += v) >= 0.99 * total) {
+                front = x;
+                break;
+            }
+        std::printf("chute45 h_slip = %.2f m: front (99 %% of the volume) %.3f m, farthest node "
+                    "%.3f m, volume %+.1f %%\n",
+                    hs, front, farthest, 100 * run.volume_change());
         EXPECT_GT(front, previous);
         previous = front;
     }
