@@ -351,10 +351,26 @@ model::OutputSpec read_output(const Table& t) {
 }
 
 model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
-    t.allow_only({"spacing", "alpha", "picard_tol", "picard_max", "N", "N_slip", "penalty",
-                  "basal_convection", "scheme", "solver", "remesh_beta", "sliver_fraction", "r_min",
-                  "r_max", "volume_control", "tessellation_margin", "stabilisation", "extrapolate",
-                  "advected_alpha"});
+    t.allow_only({"spacing",
+                  "alpha",
+                  "picard_tol",
+                  "picard_max",
+                  "N",
+                  "N_slip",
+                  "penalty",
+                  "basal_convection",
+                  "scheme",
+                  "solver",
+                  "remesh_beta",
+                  "sliver_fraction",
+                  "r_min",
+                  "r_max",
+                  "volume_control",
+                  "tessellation_margin",
+                  "stabilisation",
+                  "extrapolate",
+                  "advected_alpha",
+                  "volume_relaxation"});
     model::NumericsSpec num;
     // Left at 0 when absent: [gis] or [resolution] may give it (settled in read_case).
     t.read("spacing", positive, num.spacing);
@@ -387,6 +403,10 @@ model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
         t.fail("advected_alpha",
                fmt::format("{} is below numerics.alpha = {}", num.advected_alpha, num.alpha),
                "0 (off) or a number >= numerics.alpha");
+    t.read("volume_relaxation", non_negative, num.volume_relaxation);
+    if (num.volume_relaxation > 0 && num.volume_relaxation < 1)
+        t.fail("volume_relaxation", fmt::format("{} is below one step", num.volume_relaxation),
+               "0 (off) or a number of steps >= 1");
     if (num.r_max <= num.r_min)
         t.fail("r_max", fmt::format("{} is not above numerics.r_min = {}", num.r_max, num.r_min),
                "a number > numerics.r_min");

@@ -105,10 +105,11 @@ std::vector<model::NodeInit> nodes_to_add(const model::ParticleCloud& cloud, con
     return out;
 }
 
-std::vector<index_t> surface_quota(const model::ParticleCloud& cloud, std::span<const real> volumes,
-                                   std::span<const real> reference) {
+std::vector<MissingVolume> missing_volume(const model::ParticleCloud& cloud,
+                                          std::span<const real> volumes,
+                                          std::span<const real> reference) {
     const std::size_t nmat = std::min(volumes.size(), reference.size());
-    std::vector<index_t> active(nmat, 0), flying(nmat, 0), quota(volumes.size(), 0);
+    std::vector<index_t> active(nmat, 0), flying(nmat, 0);
     for (index_t i = 0; i < cloud.size(); ++i) {
         if (cloud.is_fixed(i)) continue;
         const auto m = static_cast<std::size_t>(cloud.material()[i]);
@@ -116,11 +117,23 @@ std::vector<index_t> surface_quota(const model::ParticleCloud& cloud, std::span<
         if (cloud.has(i, model::NodeFlag::active)) ++active[m];
         if (cloud.has(i, model::NodeFlag::isolated)) ++flying[m];
     }
+    std::vector<MissingVolume> out(volumes.size());
     for (std::size_t m = 0; m < nmat; ++m) {
         if (active[m] == 0 || volumes[m] <= 0) continue;
-        const real per_node = volumes[m] / static_cast<real>(active[m]);
-        const real missing = reference[m] - volumes[m] - static_cast<real>(flying[m]) * per_node;
-        if (missing >= per_node) quota[m] = static_cast<index_t>(std::floor(missing / per_node));
+        out[m].per_node = volumes[m] / static_cast<real>(active[m]);
+        out[m].missing = reference[m] - volumes[m] - static_cast<real>(flying[m]) * out[m].per_node;
+    }
+    return out;
+}
+
+std::vector<index_t> surface_quota(const model::ParticleCloud& cloud, std::span<const real> volumes,
+                                   std::span<const real> reference) {
+    std::vector<index_t> quota(volumes.size(), 0);
+    const auto missing = missing_volume(cloud, volumes, reference);
+    for (std::size_t m = 0; m < missing.size(); ++m) {
+        const MissingVolume& v = missing[m];
+        if (v.per_node > 0 && v.missing >= v.per_node)
+            quota[m] = static_cast<index_t>(std::floor(v.missing / v.per_node));
     }
     return quota;
 }

@@ -43,6 +43,19 @@ struct AddRemoveCounts {
                                                         const model::Solids& solids,
                                                         const AddRemoveParams& p);
 
+/// A material's kept mesh volume measured against a reference (its volume at t = 0).
+struct MissingVolume {
+    real missing = 0;  ///< reference - volume - the flying nodes' share; < 0: a gain, m3
+    real per_node = 0; ///< the mesh volume per active node, m3 (0: no active node)
+};
+
+/// Per material id, the volume missing from `volumes` (the kept mesh volume by material) for
+/// it to match `reference`, with each flying (isolated) node counted at the material's mean
+/// volume per active node: a particle in flight carries its volume out of the mesh and back.
+[[nodiscard]] std::vector<MissingVolume> missing_volume(const model::ParticleCloud& cloud,
+                                                        std::span<const real> volumes,
+                                                        std::span<const real> reference);
+
 /// The volume control (docs/solver-notes.md, "Volume control"): per material id, how many
 /// nodes the refinement may add in tets on the free surface for the material's mesh volume
 /// `volumes` (its flying nodes counted at its mean volume per active node) to return to

@@ -74,6 +74,10 @@ struct NumericsSpec {
     /// if its centroid lies in the last step's domain moved to now (mesh/advected_domain.hpp);
     /// 0 = off.
     real advected_alpha = 0;
+    /// Restore each material's missing kept volume (against t = 0, its flying nodes counted)
+    /// over this many steps, by a uniform volume rate in its continuity equation
+    /// (FractionalStep::set_dilatation; docs/solver-notes.md, "Volume relaxation"); 0 = off.
+    real volume_relaxation = 0;
     real tessellation_margin = 3; ///< fixed nodes farther than this many h from the moving
                                   ///< nodes' box are not tessellated (seed 7.1)
 };

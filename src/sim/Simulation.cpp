@@ -414,6 +414,24 @@ RunSummary Simulation::run() {
         output(0, 0);
     }
 
+    // Volume relaxation: each material's continuity equation asks for the rate that restores
+    // 1 / volume_relaxation of its missing volume in the step (against its volume at t = 0 less
+    // what has left the domain, flying nodes counted), measured on the step's fresh mesh, so
+    // that a resumed run asks for what the unbroken one did.
+    const auto volume_rates = [&](const mesh::TetMesh& m, real step_dt) {
+        const auto volumes = mesh::kept_volume_by_material(m, cloud_, nmat);
+        std::vector<real> reference = summary.volume_start;
+        for (std::size_t k = 0; k < reference.size() && k < summary.outflow.size(); ++k)
+            reference[k] -= summary.outflow[k];
+        const auto missing = mesh::missing_volume(cloud_, volumes, reference);
+        std::vector<real> rate(missing.size(), 0.0);
+        for (std::size_t k = 0; k < rate.size(); ++k)
+            if (missing[k].per_node > 0)
+                rate[k] =
+                    missing[k].missing / (volumes[k] * spec_.numerics.volume_relaxation * step_dt);
+        return rate;
+    };
+
     bool remesh = false; // the first step uses the mesh just made
     double last_progress = -1;
     const auto progress = [&](bool final) {
@@ -479,6 +497,8 @@ RunSummary Simulation::run() {
             // solver's (incompressibility), the change from one step's "moved" to the next
             // one's "remeshed" is the remeshing's and the add/remove's.
             const real volume_remeshed = mesh::kept_volume(*mesh, cloud_.position());
+            if (spec_.numerics.volume_relaxation > 0)
+                scheme.set_dilatation(volume_rates(*mesh, dt_step));
 
             // A failed linear solve (an element turned inside out by the iteration's move, a
             // preconditioner breaking down) leaves the cloud as it was: the step is taken again

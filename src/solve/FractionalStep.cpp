@@ -602,6 +602,56 @@ void FractionalStep::predict_momentum(StepReport& report) {
     });
 }
 
+/// The rate set_dilatation() asks of a material holds only on the rows with a solved
+/// pressure: a free-surface node (p = 0) has no continuity equation, and the volume around it
+/// follows the flow. So that the material as a whole changes at the rate asked, each element's
+/// rate is the material's scaled by the material's volume over its share on the solved rows,
+/// sum over elements of |V| (solved vertices / 4); at most 10 times, where a sheet of
+/// free-surface nodes has almost no solved row left. An element's rate is the mean over its
+/// moving vertices.
+void FractionalStep::spread_dilatation(const model::ParticleCloud& cloud) {
+    const bool any =
+        std::any_of(dilatation_.begin(), dilatation_.end(), [](real s) { return s != 0; });
+    tet_dilatation_.clear();
+    if (!any) return;
+    const index_t ntets = pattern_.tets();
+    const std::size_t nm = dilatation_.size();
+    std::vector<real> volume(nm, 0), solved(nm, 0), vol(static_cast<std::size_t>(ntets));
+    const auto x = cloud.position();
+    for (index_t k = 0; k < ntets; ++k) {
+        const auto& eqs = pattern_.tet_equations(k);
+        const Vec3& a = x[dofs_.node(eqs[0])];
+        vol[k] = std::abs((x[dofs_.node(eqs[1])] - a)
+                              .dot((x[dofs_.node(eqs[2])] - a).cross(x[dofs_.node(eqs[3])] - a))) /
+                 6;
+        int moving = 0, rows = 0;
+        for (int i = 0; i < 4; ++i) {
+            moving += tet_material_[k][i] >= 0 ? 1 : 0;
+            rows += free_surface_[eqs[i]] ? 0 : 1;
+        }
+        for (index_t m : tet_material_[k]) {
+            if (m < 0 || static_cast<std::size_t>(m) >= nm) continue;
+            volume[m] += vol[k] / moving;
+            solved[m] += vol[k] / moving * rows / 4;
+        }
+    }
+    std::vector<real> rate(nm, 0);
+    for (std::size_t m = 0; m < nm; ++m)
+        if (volume[m] > 0)
+            rate[m] = dilatation_[m] * volume[m] / std::max(solved[m], 0.1 * volume[m]);
+    tet_dilatation_.assign(static_cast<std::size_t>(ntets), 0);
+    parallel_for(ntets, [&](index_t k) {
+        int moving = 0;
+        real s = 0;
+        for (index_t m : tet_material_[k]) {
+            if (m < 0) continue;
+            ++moving;
+            if (static_cast<std::size_t>(m) < nm) s += rate[m];
+        }
+        tet_dilatation_[k] = moving > 0 ? s / moving : 0;
+    });
+}
+
 /// Pressure: (1/rho + tau/dt) L dp = -D v~ / dt - (tau/dt) (L p^n - D_w pi), p = 0 on
 /// the free surface. The tau term is the stabilisation of the incremental form: it
 /// vanishes for a pressure whose gradient is continuous (a linear one, hydrostatic
@@ -631,7 +681,10 @@ void FractionalStep::assemble_pressure_rhs(real dt, bool stabilised) {
         const real vol = fem::measure(e.geometry);
         fem::ElementVector u;
         for (int a = 0; a < 4; ++a) u.segment<3>(3 * a) = q[a]->v;
-        l.divergence = -0.25 * fem::integral_divergence(e.geometry, u) / dt;
+        // The volume rate asked of the element's material (set_dilatation), as a source of
+        // the continuity equation: integral N_a (div v - s).
+        const real s = tet_dilatation_.empty() ? 0.0 : tet_dilatation_[k];
+        l.divergence = -0.25 * (fem::integral_divergence(e.geometry, u) - s * vol) / dt;
         if (stabilised) {
             Vec3 pi = Vec3::Zero();
             for (int a = 0; a < 4; ++a)
@@ -739,6 +792,7 @@ StepReport FractionalStep::advance(model::ParticleCloud& cloud, const mesh::TetM
         for (index_t eq : pattern_.tet_equations(k)) sum += p_old_[eq];
         loads_[k].p_old_sum = sum;
     });
+    spread_dilatation(cloud);
     node_.resize(nn);
     node_load_.resize(nn);
     report.assembly_seconds += clock.seconds();

@@ -110,6 +110,12 @@ public:
 
     /// The time step of the next advance() (adaptive stepping changes it between steps).
     void set_time_step(real dt) { params_.dt = dt; }
+
+    /// Per material, a volume rate (1/s) the continuity equation of the next advance() asks
+    /// of that material's elements: integral N_a (div v - s) = 0 on the rows with a solved
+    /// pressure, s the mean over an element's moving nodes. Empty or zero: div v = 0. The
+    /// driver sets it from the material's missing volume (numerics.volume_relaxation).
+    void set_dilatation(std::vector<real> rate) { dilatation_ = std::move(rate); }
     [[nodiscard]] real time_step() const { return params_.dt; }
 
     /// Sets the pressure of the active nodes to the one that holds the fluid at rest against
@@ -208,6 +214,8 @@ private:
     void fill_momentum_rows(index_t eq);
     /// The momentum predictor v~ (v_pred_) from the node-major system.
     void predict_momentum(StepReport& report);
+    /// Each element's share of the rates set_dilatation() asks (tet_dilatation_).
+    void spread_dilatation(const model::ParticleCloud& cloud);
     /// The pressure equation's right-hand side (pressure_rhs_) from v~ and p^n.
     void assemble_pressure_rhs(real dt, bool stabilised);
 
@@ -231,6 +239,8 @@ private:
     std::vector<NodeState> node_;
     std::vector<NodeLoad> node_load_;
     std::vector<std::array<index_t, 4>> tet_material_; ///< of the vertices; -1: fixed vertex
+    std::vector<real> dilatation_;                     ///< per material, 1/s (set_dilatation)
+    std::vector<real> tet_dilatation_;                 ///< per tet, 1/s (spread_dilatation)
     std::vector<TetState> tet_;
     std::vector<TetLoads> loads_;
     std::vector<PressureLoad> pressure_load_;

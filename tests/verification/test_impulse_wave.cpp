@@ -108,9 +108,10 @@ TEST(ImpulseWaveNightly, WaterVolumeWithinThreePercent) {
     EXPECT_LT(std::abs(wave().water_volume), 0.03);
 }
 
-// Measured +3.2 % at t = 1.5 s, 6.0 % at worst (+4.1 % while the slide accelerates on the
-// ramp, as on the chute; docs/solver-notes.md "Volume control"). Enable when it is met.
-TEST(ImpulseWaveNightly, DISABLED_GravelVolumeWithinThreePercent) {
+// With the case's volume relaxation (10 steps): measured -0.1 % at t = 1.5 s (-1.4 ... +1.7 %
+// over the run); without it +3.1 % (6 % at worst, while the slide accelerates on the ramp;
+// docs/solver-notes.md "Volume relaxation").
+TEST(ImpulseWaveNightly, GravelVolumeWithinThreePercent) {
     EXPECT_LT(std::abs(wave().gravel_volume), 0.03);
 }
 

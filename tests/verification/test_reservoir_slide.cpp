@@ -195,10 +195,10 @@ TEST_F(ReservoirSlide, WaterVolumeWithinThreePercent) {
     EXPECT_LT(std::abs(volume_change_of(r, "water")), 0.03);
 }
 
-// Not met: the gravel ends at +8.7 % with the advected domain (-7.7 to -10.1 % without it),
-// after a peak of +29 % (+24 % without) at 0.2-0.3 s, while it plunges in and spreads
-// (docs/solver-notes.md, "Volume: the advected domain").
-TEST_F(ReservoirSlide, DISABLED_GravelVolumeWithinThreePercent) {
+// The gravel's volume at 1 s, with the case's volume relaxation (10 steps): measured +0.2 %
+// (+3.4 % at worst, while it plunges in). Without it +7.7 % (+29 % at 0.2-0.3 s): the mass
+// gains at its lateral contact line as it spreads (docs/solver-notes.md).
+TEST_F(ReservoirSlide, GravelVolumeWithinThreePercent) {
     const CaseRun& r = run();
     ASSERT_EQ(r.summary.status, "completed") << r.summary.failure;
     EXPECT_LT(std::abs(volume_change_of(r, "gravel")), 0.03);

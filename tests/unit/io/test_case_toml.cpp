@@ -634,6 +634,8 @@ TEST(CaseToml, EveryRangeBoundIsChecked) {
         {&Parts::numerics, "tessellation_margin = 0.5\n", "numerics.tessellation_margin"},
         {&Parts::numerics, "advected_alpha = -1\n", "numerics.advected_alpha"},
         {&Parts::numerics, "alpha = 1.4\nadvected_alpha = 1.2\n", "numerics.advected_alpha"},
+        {&Parts::numerics, "volume_relaxation = -1\n", "numerics.volume_relaxation"},
+        {&Parts::numerics, "volume_relaxation = 0.5\n", "numerics.volume_relaxation"},
         {&Parts::materials,
          "[[material]]\nname = \"b\"\nmodel = \"newtonian\"\ndensity = 0\nviscosity = 1\n",
          "material[2].density"},
