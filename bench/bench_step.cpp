@@ -20,6 +20,7 @@
 #include "mesh/add_remove.hpp"
 #include "model/seeding.hpp"
 #include "sim/Simulation.hpp"
+#include "sim/move_particles.hpp"
 #include "solve/FractionalStep.hpp"
 
 namespace {
@@ -88,7 +89,7 @@ void run(int threads, int steps, real h, real pressure_tolerance, int materials)
         stages.tessellation += mesher.timings().tessellation;
         stages.alpha_shape += mesher.timings().alpha_shape;
         stages.boundary += mesher.timings().boundary;
-        const auto r = scheme.advance(cloud, m);
+        const auto r = scheme.advance(cloud, m, {params.dt});
         assembly_s += r.assembly_seconds;
         solve_s += r.solve_seconds;
         momentum_s += r.momentum_seconds;
@@ -98,6 +99,7 @@ void run(int threads, int steps, real h, real pressure_tolerance, int materials)
         momentum_it += r.momentum_iterations;
         pressure_it += r.pressure_iterations;
         c.restart();
+        sim::move_particles(cloud, m, solids, params.dt, params.gravity);
         mesh::add_remove_particles(cloud, m, solids, ar);
         other_s += c.seconds();
         node_steps += m.tessellated_nodes;

@@ -72,20 +72,21 @@ public:
     void assemble_vector(std::span<real> b, Element&& element, std::vector<Vec4>& buffer) const;
 
     /// What assemble_rows takes from one (tet k, local vertex a): column b of `matrix` holds
-    /// entry (a, b) of the element matrix of each of the C matrices, `vector` the entries a of
-    /// V element vectors.
-    template <int C, int V>
+    /// entry (a, b) of the element matrix of each of the C matrices, `sums` the entries a of
+    /// element vectors, of a type with `Sums::Zero()` and `+=` (a fixed-size Eigen vector, or a
+    /// struct that names its entries).
+    template <int C, typename Sums>
     struct RowTerms {
         Eigen::Matrix<real, C, 4> matrix;
-        Eigen::Matrix<real, V, 1> vector;
+        Sums sums;
     };
 
     /// In one pass over the rows, the C matrices A[c] (given this pattern here if needed) = sum
-    /// over tets of their element matrices, and V vectors of row sums: row(k, a) returns the
-    /// RowTerms<C, V> of tet k at its vertex a. Once row i of every A[c] is complete,
-    /// finish(i, sums) runs with the V sums of row i, on the thread that owns row i: it may
-    /// change row i of the A[c] and entry i of vectors (apply_dirichlet_row).
-    template <int C, int V, typename Row, typename Finish>
+    /// over tets of their element matrices, and the row sums of element vectors: row(k, a)
+    /// returns the RowTerms<C, Sums> of tet k at its vertex a. Once row i of every A[c] is
+    /// complete, finish(i, sums) runs with the sums of row i, on the thread that owns row i: it
+    /// may change row i of the A[c] and entry i of vectors (apply_dirichlet_row).
+    template <int C, typename Sums, typename Row, typename Finish>
     void assemble_rows(const std::array<CsrMatrix*, C>& A, Row&& row, Finish&& finish) const;
 
     /// For every row i: finish(i, s) with s the sum over the (tet k, local vertex a) at row i
@@ -152,7 +153,7 @@ void P1Pattern::assemble_vector(std::span<real> b, Element&& element,
                       });
 }
 
-template <int C, int V, typename Row, typename Finish>
+template <int C, typename Sums, typename Row, typename Finish>
 void P1Pattern::assemble_rows(const std::array<CsrMatrix*, C>& A, Row&& row,
                               Finish&& finish) const {
     for (CsrMatrix* m : A) adopt(*m);
@@ -166,17 +167,17 @@ void P1Pattern::assemble_rows(const std::array<CsrMatrix*, C>& A, Row&& row,
                 const index_t start = pattern_.row_start[i];
                 const auto length = static_cast<std::size_t>(pattern_.row_start[i + 1] - start);
                 sum.assign(length, Entry::Zero());
-                Eigen::Matrix<real, V, 1> vector = Eigen::Matrix<real, V, 1>::Zero();
+                Sums sums = Sums::Zero();
                 for (index_t s = row_tets_start_[i]; s < row_tets_start_[i + 1]; ++s) {
-                    const RowTerms<C, V> t = row(row_tets_[s] / 4, row_tets_[s] % 4);
+                    const RowTerms<C, Sums> t = row(row_tets_[s] / 4, row_tets_[s] % 4);
                     for (int b = 0; b < 4; ++b) sum[slot_entry_[s][b]] += t.matrix.col(b);
-                    vector += t.vector;
+                    sums += t.sums;
                 }
                 for (int c = 0; c < C; ++c) {
                     real* const value = A[c]->value.data() + start;
                     for (std::size_t e = 0; e < length; ++e) value[e] = sum[e][c];
                 }
-                finish(i, vector);
+                finish(i, sums);
             }
         });
 }

@@ -3,7 +3,7 @@
 // and the element's material state, returning small fixed-size matrices. They know nothing
 // about the global system; assembly gathers and scatters.
 //
-// Physics: DESIGN.md section 4. Balance rho Dv/Dt = div(sigma) + rho g, div v = 0,
+// Physics: docs/design.md section 4. Balance rho Dv/Dt = div(sigma) + rho g, div v = 0,
 // sigma = -p I + sigma_D(v), d = sym grad v; P1/P1 tetrahedra, lumped mass. The fractional-step
 // operators (M, K, D, L, B) are those of seed eqs. 4.50-4.52.
 //
@@ -196,6 +196,101 @@ namespace detail {
 /// Divide by the element density where the pressure equation needs integral (1/rho) grad.grad.
 [[nodiscard]] inline Mat4 laplacian(const TetGeometry& g) {
     return measure(g) * (g.grad * g.grad.transpose());
+}
+
+/// Integral of grad N_a . w for a constant vector w, all four a: |V| grad N w. The weak form of
+/// a body-force divergence (the right-hand side of the initial pressure, w = g).
+[[nodiscard]] inline Vec4 gradient_load(const TetGeometry& g, const Vec3& w) {
+    return Vec4(measure(g) * (g.grad * w));
+}
+
+/// Integral of N_a over the tet, |V| / 4: a node's share of the element's volume (the weight
+/// of a nodal projection, the lumped mass over rho).
+[[nodiscard]] inline real nodal_share(const TetGeometry& g) {
+    return 0.25 * measure(g);
+}
+
+/// The length of the element for stabilisation: the edge of the regular tet of its volume,
+/// (6 sqrt(2) |V|)^(1/3).
+[[nodiscard]] inline real element_length(const TetGeometry& g) {
+    return std::cbrt(6.0 * std::sqrt(2.0) * measure(g));
+}
+
+// Row-wise kernels: row a of an element operator, for assembly that computes each (tet, vertex)
+// pair inside the row sums (P1Pattern::assemble_rows, gather_rows). Each equals the row of the
+// whole-element kernel above.
+
+/// What vertex a of a tet contributes to the nodal sums of a Picard iteration of the
+/// fractional step (solve/assembly.hpp), by name. The entries are one vector so that the row
+/// sums add them side by side.
+struct StepRowSums {
+    Eigen::Matrix<real, 11, 1> entries;
+
+    /// integral N_a: the weight of the projection of grad p^n
+    real& volume() { return entries[0]; }
+    /// integral N_a grad p^n: the projection's numerator
+    auto grad_p_old() { return entries.segment<3>(1); }
+    /// lumped mass, rho |V| / 4
+    real& mass() { return entries[4]; }
+    /// the lagged i != j viscous force (viscous_coupling_force)
+    auto coupling() { return entries.segment<3>(5); }
+    /// D^T p^n (divergence_transpose)
+    auto pressure_force() { return entries.segment<3>(8); }
+    [[nodiscard]] real volume() const { return entries[0]; }
+    [[nodiscard]] auto grad_p_old() const { return entries.segment<3>(1); }
+    [[nodiscard]] real mass() const { return entries[4]; }
+    [[nodiscard]] auto coupling() const { return entries.segment<3>(5); }
+    [[nodiscard]] auto pressure_force() const { return entries.segment<3>(8); }
+
+    static StepRowSums Zero() { return {Eigen::Matrix<real, 11, 1>::Zero()}; }
+    StepRowSums& operator+=(const StepRowSums& o) {
+        entries += o.entries;
+        return *this;
+    }
+};
+
+/// Row a of a tet's element matrices and vectors in a Picard iteration of the fractional step:
+/// - matrix rows 0..2, column b: row a of viscous_diagonal_blocks(g, mu)[i] plus the lumped
+///   mass over dt on the diagonal (M/dt + K_ii);
+/// - matrix row 3: row a of laplacian(g) times `pressure_weight` (1/rho + tau/dt);
+/// - `sums`: the entries a of the nodal vectors (StepRowSums), with `coupling_gradient` the
+///   velocity gradient of the iterate without its diagonal, `grad_p_old` grad p^n and
+///   `p_old_sum` the sum of p^n over the vertices.
+inline void fractional_step_row(const TetGeometry& g, real mu, real rho, real pressure_weight,
+                                real dt, const Mat3& coupling_gradient, const Vec3& grad_p_old,
+                                real p_old_sum, int a, Eigen::Matrix<real, 4, 4>& matrix,
+                                StepRowSums& sums) {
+    const auto& gr = g.grad;
+    const real vol = measure(g);
+    const real c = mu * vol;
+    for (int b = 0; b < 4; ++b) {
+        const real lap = gr(a, 0) * gr(b, 0) + gr(a, 1) * gr(b, 1) + gr(a, 2) * gr(b, 2);
+        for (int i = 0; i < 3; ++i) matrix(i, b) = c * (lap + gr(a, i) * gr(b, i));
+        matrix(3, b) = (vol * lap) * pressure_weight;
+    }
+    const real mass = lumped_mass(g, rho);
+    for (int i = 0; i < 3; ++i) matrix(i, a) += mass / dt;
+    auto& e = sums.entries;
+    e[0] = 0.25 * vol;
+    for (int i = 0; i < 3; ++i) e[1 + i] = 0.25 * vol * grad_p_old[i];
+    e[4] = mass;
+    for (int i = 0; i < 3; ++i)
+        e[5 + i] = c * (gr(a, 0) * coupling_gradient(0, i) + gr(a, 1) * coupling_gradient(1, i) +
+                        gr(a, 2) * coupling_gradient(2, i));
+    const real q = 0.25 * vol * p_old_sum;
+    for (int i = 0; i < 3; ++i) e[8 + i] = q * gr(a, i);
+}
+
+/// Entry a of divergence_transpose for nodal values whose sum is `value_sum`:
+/// integral q grad N_a = (|V| / 4 sum q) grad N_a.
+[[nodiscard]] inline Vec3 divergence_transpose_row(const TetGeometry& g, real value_sum, int a) {
+    const real q = 0.25 * measure(g) * value_sum;
+    return Vec3(q * g.grad(a, 0), q * g.grad(a, 1), q * g.grad(a, 2));
+}
+
+/// grad N_a . w.
+[[nodiscard]] inline real gradient_dot(const TetGeometry& g, int a, const Vec3& w) {
+    return g.grad(a, 0) * w[0] + g.grad(a, 1) * w[1] + g.grad(a, 2) * w[2];
 }
 
 } // namespace frana::fem

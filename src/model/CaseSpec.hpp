@@ -76,7 +76,7 @@ struct NumericsSpec {
     real advected_alpha = 0;
     /// Restore each material's missing kept volume (against t = 0, its flying nodes counted)
     /// over this many steps, by a uniform volume rate in its continuity equation
-    /// (FractionalStep::set_dilatation; docs/solver-notes.md, "Volume relaxation"); 0 = off.
+    /// (solve::StepInputs::dilatation, solve/volume_source.hpp; docs/solver-notes.md, "Volume relaxation"); 0 = off.
     real volume_relaxation = 0;
     /// The pressure a node brings to the free surface goes to zero over this many steps: each
     /// step takes 1/surface_release of what is left (FractionalStep; docs/solver-notes.md,

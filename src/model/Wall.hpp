@@ -48,6 +48,16 @@ struct Wall {
     Vec3 velocity = Vec3::Zero(); ///< prescribed velocity of a moving wall
 };
 
+/// True for a node of a free-slip wall of `walls` (a wall node's boundary id indexes them):
+/// an Eulerian node whose velocity is solved for, tangential to the wall.
+[[nodiscard]] inline bool on_slip_wall(const ParticleCloud& cloud, const std::vector<Wall>& walls,
+                                       index_t node) {
+    if (!cloud.has(node, NodeFlag::wall)) return false;
+    const index_t w = cloud.boundary()[node];
+    return w >= 0 && w < static_cast<index_t>(walls.size()) &&
+           walls[static_cast<std::size_t>(w)].slip;
+}
+
 /// True if p lies in the wall's solid, farther than `tol` beyond its surface.
 [[nodiscard]] bool in_solid(const Wall& wall, const Vec3& p, real tol);
 // The same per geometry (sliding surfaces share the plane's and the mesh's).

@@ -30,6 +30,7 @@
 #include "sim/checkpoint.hpp"
 #include "sim/domain.hpp"
 #include "sim/growing_csv.hpp"
+#include "sim/move_particles.hpp"
 #include "sim/wall_force.hpp"
 
 namespace frana::sim {
@@ -475,7 +476,6 @@ RunSummary Simulation::run() {
                 dt = std::min(spec_.time.dt_max, spec_.time.courant * courant_h / vmax);
             }
             real dt_step = end - t < dt * (1 - 1e-9) ? end - t : dt;
-            scheme.set_time_step(dt_step);
 
             clock.restart();
             if (remesh || spec_.numerics.remesh_beta <= 0 ||
@@ -498,8 +498,8 @@ RunSummary Simulation::run() {
             // solver's (incompressibility), the change from one step's "moved" to the next
             // one's "remeshed" is the remeshing's and the add/remove's.
             const real volume_remeshed = mesh::kept_volume(*mesh, cloud_.position());
-            if (spec_.numerics.volume_relaxation > 0)
-                scheme.set_dilatation(volume_rates(*mesh, dt_step));
+            std::vector<real> dilatation;
+            if (spec_.numerics.volume_relaxation > 0) dilatation = volume_rates(*mesh, dt_step);
 
             // A failed linear solve (an element turned inside out by the iteration's move, a
             // preconditioner breaking down) leaves the cloud as it was: the step is taken again
@@ -508,7 +508,7 @@ RunSummary Simulation::run() {
             bool failed = false;
             for (int attempt = 0;; ++attempt) {
                 try {
-                    r = scheme.advance(cloud_, *mesh);
+                    r = scheme.advance(cloud_, *mesh, {dt_step, dilatation});
                     break;
                 } catch (const RuntimeFailure& e) {
                     if (attempt < spec_.time.retries) {
@@ -519,7 +519,6 @@ RunSummary Simulation::run() {
                                 "dt = {:.3g} s",
                                 step + 1, t, e.what(), dt_step, 0.5 * dt_step));
                         dt_step *= 0.5;
-                        scheme.set_time_step(dt_step);
                         continue;
                     }
                     diverge(step + 1, t + dt_step,
@@ -533,6 +532,7 @@ RunSummary Simulation::run() {
                 }
             }
             if (failed) break;
+            const MoveReport moved = move_particles(cloud_, *mesh, solids_, dt_step, spec_.gravity);
             t += dt_step;
             ++step;
             summary.steps = step;
@@ -599,7 +599,7 @@ RunSummary Simulation::run() {
                 fmt::format("{},{:.9g},{:.6g},{},{:.3g},{},{},{},{},{},{},{},{},{},{},{},{}", step,
                             t, dt_step, r.picard_iterations, r.picard_change, r.momentum_iterations,
                             r.pressure_iterations, active, isolated, counts.added, counts.removed,
-                            r.pushed_out_of_walls, r.pushed_out_of_surfaces, r.basal_nodes,
+                            moved.pushed_out_of_walls, moved.pushed_out_of_surfaces, r.basal_nodes,
                             r.slipping_nodes, r.capped_nodes, mesh->advected_kept);
             row += fmt::format(",{:.9g},{:.9g}", volume_remeshed, volume_moved);
             for (real v : volumes) row += fmt::format(",{:.9g}", v);

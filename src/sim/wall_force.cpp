@@ -1,6 +1,7 @@
 #include "sim/wall_force.hpp"
 
 #include <algorithm>
+#include <array>
 
 #include "fem/tet_kernels.hpp"
 #include "mesh/tet_geometry.hpp"
@@ -22,16 +23,18 @@ fem::Mat3 deviatoric_stress(const Tet& t, const model::ParticleCloud& cloud,
     for (int a = 0; a < 4; ++a) u.segment<3>(3 * a) = v[t[a]];
     const fem::Mat3 d = fem::strain_rate(g, u);
     const real p_mean = 0.25 * (p[t[0]] + p[t[1]] + p[t[2]] + p[t[3]]);
-    real mu = 0;
-    int moving = 0;
-    for (index_t node : t) {
-        if (cloud.is_fixed(node) || mat[node] < 0 || mat[node] >= materials.size()) continue;
-        mu += model::effective_viscosity(materials[mat[node]], regularisation, d.squaredNorm(),
-                                         p_mean);
-        ++moving;
+    std::array<index_t, 4> vertex_material{};
+    bool any = false;
+    for (int a = 0; a < 4; ++a) {
+        const index_t node = t[a];
+        const bool moving = !cloud.is_fixed(node) && mat[node] >= 0 && mat[node] < materials.size();
+        vertex_material[a] = moving ? mat[node] : -1;
+        any = any || moving;
     }
-    if (moving == 0) return fem::Mat3::Zero(); // no material in the tet: no viscous stress
-    return (2.0 * mu / moving) * d;
+    if (!any) return fem::Mat3::Zero(); // no material in the tet: no viscous stress
+    return (2.0 * model::element_viscosity(materials, vertex_material, regularisation,
+                                           d.squaredNorm(), p_mean)) *
+           d;
 }
 
 /// The face's nodes in increasing order: the same key for either orientation.

@@ -12,6 +12,7 @@
 #include "mesh/boundary.hpp"
 #include "model/seeding.hpp"
 #include "solve/FractionalStep.hpp"
+#include "sim/move_particles.hpp"
 
 namespace {
 using frana::index_t;
@@ -28,7 +29,7 @@ struct TankRun {
 };
 
 /// `closed`: the tank has a lid at the water's top, so no node is on a free surface and the
-/// pressure is fixed only up to a constant (FractionalStep::pin_floating_pressures).
+/// pressure is fixed only up to a constant (solve/PressureConstraints.hpp).
 TankRun run_tank(bool incremental, real end_time, bool closed = false) {
     const real h = 0.01, H = 0.1, W = 0.1, g = 9.81, rho = 1000;
     fmo::CaseSpec spec;
@@ -62,7 +63,9 @@ TankRun run_tank(bool incremental, real end_time, bool closed = false) {
     TankRun out;
     const int steps = static_cast<int>(std::lround(end_time / sp.dt));
     for (int s = 0; s < steps; ++s) {
-        scheme.advance(cloud, mesher.remesh(cloud, solids));
+        const auto& mesh = mesher.remesh(cloud, solids);
+        scheme.advance(cloud, mesh, {sp.dt});
+        frana::sim::move_particles(cloud, mesh, solids, sp.dt, sp.gravity);
         for (index_t i = 0; i < cloud.size(); ++i)
             if (!cloud.is_fixed(i))
                 out.max_speed = std::max(out.max_speed, cloud.velocity()[i].norm());
@@ -121,7 +124,7 @@ TEST(HydrostaticTank, WaterAtRestKeepsHydrostaticPressureAndVolume) {
 }
 
 // A tank full to its lid: no free surface, so the pressure equation has no Dirichlet row and
-// fixes the pressure only up to a constant; one row holds the level (pin_floating_pressures).
+// fixes the pressure only up to a constant; one row holds the level (solve/PressureConstraints.hpp).
 // The water stays at rest with the hydrostatic difference between the floor and the lid, to
 // the open tank's bounds. (Here the right-hand side is consistent, no-slip walls all round,
 // and the solve converges with or without the pin; the group the pin is for is driven by

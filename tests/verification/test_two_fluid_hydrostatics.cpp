@@ -23,6 +23,7 @@
 #include "mesh/boundary.hpp"
 #include "model/seeding.hpp"
 #include "solve/FractionalStep.hpp"
+#include "sim/move_particles.hpp"
 
 namespace {
 using frana::index_t;
@@ -114,7 +115,9 @@ TEST(TwoFluidHydrostatics, PressureFollowsBothLayersAndTheInterfaceStaysFlat) {
     real max_speed = 0, max_inner = 0, late_inner = 0;
     constexpr int steps = 500; // 1 s
     for (int s = 0; s < steps; ++s) {
-        scheme.advance(cloud, mesher.remesh(cloud, solids));
+        const auto& mesh = mesher.remesh(cloud, solids);
+        scheme.advance(cloud, mesh, {sp.dt});
+        frana::sim::move_particles(cloud, mesh, solids, sp.dt, sp.gravity);
         const auto [anywhere, inner] = max_moving_speed(cloud, H2 + 0.5 * H1);
         max_speed = std::max(max_speed, anywhere);
         max_inner = std::max(max_inner, inner);
