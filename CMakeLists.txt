@@ -37,41 +37,70 @@ endif()
 
 configure_file(src/core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/frana/version.hpp @ONLY)
 
-# --- the solver library ------------------------------------------------------------------------
-file(GLOB FRANA_SOURCES CONFIGURE_DEPENDS
-     src/core/*.cpp src/model/*.cpp src/mesh/*.cpp src/fem/*.cpp src/solve/*.cpp src/sim/*.cpp
-     src/io/*.cpp)
-add_library(frana_lib ${FRANA_SOURCES})
-set_target_properties(frana_lib PROPERTIES OUTPUT_NAME frana)
+# --- the solver library: one target per module ------------------------------------------------
+# The modules depend one way: core -> model -> mesh -> fem -> solve -> io -> sim -> app (io needs
+# only core, model and mesh; gis/ and postprocess/ use core, model and io). Each links PUBLIC the
+# lower modules it includes, nothing above it. Every module shares the include directory src/,
+# so the test build.layering (tests/check_layering.sh) is what holds the order: it fails on an
+# include of a higher module, and on a third-party header outside the modules that link that
+# library PRIVATE (CGAL: mesh; HDF5, VTK: io, postprocess; GDAL, PROJ: gis, postprocess;
+# hypre, SuiteSparse: solve).
+#
+# frana_module(NAME [DEPENDS module...]): the library frana_NAME of src/NAME/*.cpp.
+function(frana_module name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "DEPENDS")
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(frana_${name} ${sources})
+  list(TRANSFORM arg_DEPENDS PREPEND frana_)
+  # Every module is compiled with OpenMP, as the one library was: Eigen's inline templates
+  # (the parallel sparse products of the CG solvers) must be instantiated the same way in all
+  # of them, whichever copy the linker keeps.
+  target_link_libraries(frana_${name} PUBLIC ${arg_DEPENDS} PRIVATE OpenMP::OpenMP_CXX)
+endfunction()
+
+frana_module(core)
+target_include_directories(frana_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
+                                             ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(frana_core PUBLIC Eigen3::Eigen fmt::fmt TBB::tbb TBB::tbbmalloc
+                                        frana_warnings)
+frana_module(model DEPENDS core)
+frana_module(mesh DEPENDS core model)
+target_link_libraries(frana_mesh PRIVATE CGAL::CGAL CGAL::TBB_support)
+frana_module(fem DEPENDS core model mesh)
+frana_module(solve DEPENDS core model mesh fem)
+target_link_libraries(frana_solve PRIVATE frana_suitesparse frana_hypre)
+frana_module(io DEPENDS core model mesh)
+target_link_libraries(frana_io PRIVATE tomlplusplus::tomlplusplus frana_hdf5 ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS frana_io MODULES ${VTK_LIBRARIES})
+frana_module(sim DEPENDS core model mesh fem solve io)
+target_link_libraries(frana_sim PRIVATE nlohmann_json::nlohmann_json)
+
+# All of the solver's modules, for the tests and benchmarks.
+add_library(frana_lib INTERFACE)
 add_library(frana::frana ALIAS frana_lib)
-target_include_directories(frana_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
-                                            ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(frana_lib
-  PUBLIC Eigen3::Eigen fmt::fmt TBB::tbb TBB::tbbmalloc frana_warnings
-  PRIVATE CGAL::CGAL CGAL::TBB_support tomlplusplus::tomlplusplus
-          nlohmann_json::nlohmann_json frana_hdf5 frana_suitesparse frana_hypre
-          OpenMP::OpenMP_CXX ${VTK_LIBRARIES})
-vtk_module_autoinit(TARGETS frana_lib MODULES ${VTK_LIBRARIES})
+target_link_libraries(frana_lib INTERFACE frana_core frana_model frana_mesh frana_fem frana_solve
+                                          frana_io frana_sim)
 
 # --- GIS pre-processor -------------------------------------------------------------------------
 file(GLOB FRANA_GIS_SOURCES CONFIGURE_DEPENDS gis/*.cpp)
 add_library(frana_gis ${FRANA_GIS_SOURCES})
 target_include_directories(frana_gis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(frana_gis PUBLIC frana_lib PRIVATE GDAL::GDAL PROJ::proj)
+target_link_libraries(frana_gis PUBLIC frana_core frana_model frana_io
+                      PRIVATE GDAL::GDAL PROJ::proj)
 
 # --- post-processor ----------------------------------------------------------------------------
 file(GLOB FRANA_POST_SOURCES CONFIGURE_DEPENDS postprocess/*.cpp)
 add_library(frana_post ${FRANA_POST_SOURCES})
 target_include_directories(frana_post PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(frana_post PUBLIC frana_lib PRIVATE frana_gis GDAL::GDAL nlohmann_json::nlohmann_json
-                      ${VTK_LIBRARIES})
+target_link_libraries(frana_post PUBLIC frana_core frana_io
+                      PRIVATE frana_gis GDAL::GDAL nlohmann_json::nlohmann_json ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS frana_post MODULES ${VTK_LIBRARIES})
 
 # --- executable --------------------------------------------------------------------------------
 file(GLOB FRANA_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(frana ${FRANA_APP_SOURCES})
-target_link_libraries(frana PRIVATE frana_lib frana_gis frana_post CLI11::CLI11
-                      nlohmann_json::nlohmann_json)
+target_link_libraries(frana PRIVATE frana_core frana_model frana_mesh frana_io frana_sim frana_gis
+                      frana_post CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(FRANA_BUILD_TESTS)
   enable_testing()

@@ -12,6 +12,14 @@ target_compile_definitions(frana_unit_tests PRIVATE
   FRANA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FRANA_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 gtest_discover_tests(frana_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# The module order and the third-party walls of CMakeLists.txt, on the sources' includes; the
+# self-test makes sure the check still finds what it is for.
+add_test(NAME build.layering
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME build.layering_self_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.sh --self-test)
+set_tests_properties(build.layering build.layering_self_test PROPERTIES LABELS unit)
+
 # Command-line behaviour (label `unit`): the executable on good and bad input.
 add_test(NAME cli.version COMMAND frana --version)
 set_tests_properties(cli.version PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "frana 0\\.")
