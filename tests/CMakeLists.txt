@@ -1,15 +1,20 @@
 include(GoogleTest)
 
+# What the unit and verification tests share (tests/common), included as "common/...": the
+# case runner, the test folders and the tolerances.
+add_library(frana_test_common INTERFACE)
+target_include_directories(frana_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(frana_test_common INTERFACE frana_lib GTest::gtest)
+target_compile_definitions(frana_test_common INTERFACE
+  FRANA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FRANA_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+
 # Unit tests (label `unit`, seconds): one executable, the tree mirrors src/.
 file(GLOB_RECURSE FRANA_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(frana_unit_tests ${FRANA_UNIT_TESTS})
-target_include_directories(frana_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The io tests read and corrupt HDF5 files directly, as src/io does; the gis tests make their
 # rasters and vector files with GDAL, as gis/ reads them.
-target_link_libraries(frana_unit_tests PRIVATE frana_lib frana_gis frana_post GTest::gtest_main
-                      nlohmann_json::nlohmann_json frana_hdf5 GDAL::GDAL)
-target_compile_definitions(frana_unit_tests PRIVATE
-  FRANA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FRANA_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+target_link_libraries(frana_unit_tests PRIVATE frana_test_common frana_lib frana_gis frana_post
+                      GTest::gtest_main nlohmann_json::nlohmann_json frana_hdf5 GDAL::GDAL)
 gtest_discover_tests(frana_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The module order and the third-party walls of CMakeLists.txt, on the sources' includes; the
@@ -86,10 +91,8 @@ set_tests_properties(fuzz.nightly PROPERTIES LABELS nightly TIMEOUT 3600 SKIP_RE
 # Verification (label `verification`, minutes): exact and manufactured solutions, lab cases.
 file(GLOB FRANA_VERIFICATION_TESTS CONFIGURE_DEPENDS verification/*.cpp)
 add_executable(frana_verification_tests ${FRANA_VERIFICATION_TESTS})
-target_include_directories(frana_verification_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(frana_verification_tests PRIVATE frana_lib GTest::gtest_main)
-target_compile_definitions(frana_verification_tests PRIVATE
-  FRANA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FRANA_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+target_link_libraries(frana_verification_tests PRIVATE frana_test_common frana_lib
+                      GTest::gtest_main)
 # Suites named *Nightly run longer than the normal suite allows: label `nightly` instead.
 gtest_discover_tests(frana_verification_tests TEST_FILTER "-*Nightly.*"
                      PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)

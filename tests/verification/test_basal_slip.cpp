@@ -22,7 +22,7 @@
 
 #include <fmt/format.h>
 
-#include "case_runner.hpp"
+#include "common/case_runner.hpp"
 
 namespace frana::test {
 namespace {

@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <string>
 
-#include "case_runner.hpp"
+#include "common/case_runner.hpp"
 
 namespace {
 using frana::index_t;

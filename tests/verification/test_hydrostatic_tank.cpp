@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "../tolerances.hpp"
+#include "common/tolerances.hpp"
 #include "mesh/Mesher.hpp"
 #include "mesh/boundary.hpp"
 #include "model/seeding.hpp"

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "case_runner.hpp"
+#include "common/case_runner.hpp"
 #include "core/parallel.hpp"
 
 namespace frana::test {

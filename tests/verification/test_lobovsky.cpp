@@ -15,7 +15,7 @@
 
 #include <fmt/format.h>
 
-#include "case_runner.hpp"
+#include "common/case_runner.hpp"
 
 namespace ft = frana::test;
 using frana::real;

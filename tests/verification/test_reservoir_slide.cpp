@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "case_runner.hpp"
+#include "common/case_runner.hpp"
 #include "io/envelope_h5.hpp"
 
 namespace frana::test {

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "case_runner.hpp"
+#include "common/case_runner.hpp"
 
 namespace {
 using frana::index_t;

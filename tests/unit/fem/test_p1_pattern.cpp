@@ -1,11 +1,11 @@
 #include <gtest/gtest.h>
 
+#include "common/tolerances.hpp"
 #include "core/parallel.hpp"
 #include "fem/DofMap.hpp"
 #include "fem/P1Pattern.hpp"
 #include "fem/dirichlet.hpp"
 #include "fem/tet_kernels.hpp"
-#include "tolerances.hpp"
 #include "unit/mesh/fixtures.hpp"
 
 namespace fe = frana::fem;

@@ -23,8 +23,8 @@
 #include <array>
 #include <random>
 
+#include "common/tolerances.hpp"
 #include "fem/tet_kernels.hpp"
-#include "tolerances.hpp"
 
 namespace ff = frana::fem;
 namespace ft = frana::test;

@@ -8,12 +8,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/test_folder.hpp"
+#include "common/tolerances.hpp"
 #include "core/error.hpp"
 #include "gis/prepare.hpp"
 #include "model/flags.hpp"
-#include "tolerances.hpp"
 #include "unit/gis/gis_fixtures.hpp"
-#include "unit/test_folder.hpp"
 
 namespace fg = frana::gis;
 namespace ft = frana::test::gis;

@@ -7,7 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "../test_folder.hpp"
+#include "common/test_folder.hpp"
 #include "core/error.hpp"
 #include "io/case_toml.hpp"
 

@@ -11,10 +11,10 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include "common/test_folder.hpp"
 #include "core/error.hpp"
 #include "core/exit_codes.hpp"
 #include "io/envelope_h5.hpp"
-#include "unit/test_folder.hpp"
 
 namespace fi = frana::io;
 using frana::real;

@@ -4,11 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include "common/test_folder.hpp"
 #include "core/error.hpp"
 #include "io/gis_h5.hpp"
 #include "io/state_h5.hpp"
 #include "io/vtk_output.hpp"
-#include "unit/test_folder.hpp"
 
 namespace fi = frana::io;
 namespace fm = frana::model;

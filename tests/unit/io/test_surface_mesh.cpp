@@ -9,7 +9,7 @@
 #include <variant>
 
 #include "../surface_fixtures.hpp"
-#include "../test_folder.hpp"
+#include "common/test_folder.hpp"
 #include "core/error.hpp"
 #include "io/case_toml.hpp"
 #include "io/surface_mesh.hpp"

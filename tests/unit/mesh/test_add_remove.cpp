@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <vector>
 
+#include "common/tolerances.hpp"
 #include "fixtures.hpp"
 #include "mesh/add_remove.hpp"
 #include "mesh/boundary.hpp"
-#include "tolerances.hpp"
 
 namespace fm = frana::mesh;
 namespace fmo = frana::model;

@@ -2,11 +2,11 @@
 
 #include <numbers>
 
+#include "common/tolerances.hpp"
 #include "fixtures.hpp"
 #include "mesh/alpha_shape.hpp"
 #include "mesh/boundary.hpp"
 #include "mesh/tet_geometry.hpp"
-#include "tolerances.hpp"
 
 namespace fm = frana::mesh;
 namespace fmo = frana::model;

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 
+#include "common/tolerances.hpp"
 #include "core/error.hpp"
 #include "fixtures.hpp"
 #include "mesh/boundary.hpp"
 #include "mesh/delaunay.hpp"
 #include "mesh/tet_geometry.hpp"
-#include "tolerances.hpp"
 
 namespace fm = frana::mesh;
 namespace ft = frana::test;

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/tolerances.hpp"
 #include "model/HeightField.hpp"
-#include "tolerances.hpp"
 
 namespace fm = frana::model;
 using frana::real;

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "../surface_fixtures.hpp"
-#include "../test_folder.hpp"
+#include "common/test_folder.hpp"
 #include "io/surface_mesh.hpp"
 #include "model/SlidingSurface.hpp"
 #include "model/seeding.hpp"

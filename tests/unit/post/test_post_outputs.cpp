@@ -18,6 +18,7 @@
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 
+#include "common/test_folder.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/gis_h5.hpp"
@@ -26,7 +27,6 @@
 #include "postprocess/post.hpp"
 #include "postprocess/writers.hpp"
 #include "unit/post/synthetic.hpp"
-#include "unit/test_folder.hpp"
 
 namespace fs = std::filesystem;
 namespace fi = frana::io;

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "unit/test_folder.hpp"
+#include "common/test_folder.hpp"
 
 #include <cmath>
 #include <cstdint>

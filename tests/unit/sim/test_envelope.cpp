@@ -3,7 +3,7 @@
 // updates, rows that survive the compaction of the cloud, the [gis] grid, and the files.
 #include <gtest/gtest.h>
 
-#include "unit/test_folder.hpp"
+#include "common/test_folder.hpp"
 
 #include <algorithm>
 #include <array>

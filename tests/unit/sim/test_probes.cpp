@@ -11,9 +11,9 @@
 #include <fmt/format.h>
 
 #include "../mesh/fixtures.hpp"
+#include "common/tolerances.hpp"
 #include "mesh/boundary.hpp"
 #include "sim/Probes.hpp"
-#include "tolerances.hpp"
 
 namespace fm = frana::mesh;
 namespace fmo = frana::model;
