@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "common/error_message.hpp"
 #include "core/error.hpp"
 #include "gis/NodeGrid.hpp"
 #include "gis/crs.hpp"
@@ -70,14 +71,9 @@ TEST(GisFuzzRegressions, RasterWithThousandsOfBandsIsResampledFromItsFirstBandOn
     grid.y0 = info.inner_box[1];
     grid.h = 100;
     const auto start = std::chrono::steady_clock::now();
-    try {
-        static_cast<void>(frana::gis::resample(src, grid));
-        FAIL() << "expected an InputError";
-    } catch (const frana::InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("gis.dem: " + file.string() + ": cannot be"),
-                  std::string::npos)
-            << e.what();
-    }
+    const std::string what =
+        frana::test::input_error_of([&] { return frana::gis::resample(src, grid); });
+    EXPECT_NE(what.find("gis.dem: " + file.string() + ": cannot be"), std::string::npos) << what;
     // Far from what one band of 4 x 4 pixels needs, far below warping all 21505 bands.
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
 }

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/error_message.hpp"
 #include "common/test_folder.hpp"
 #include "common/tolerances.hpp"
 #include "core/error.hpp"
@@ -54,12 +55,7 @@ std::string gis_head(const std::string& dem = "dem.tif") {
 }
 
 std::string error_of(const frana::model::CaseSpec& spec) {
-    try {
-        (void)fg::prepare_case(spec);
-    } catch (const frana::InputError& e) {
-        return e.what();
-    }
-    return "<no error>";
+    return frana::test::input_error_of([&] { return fg::prepare_case(spec); });
 }
 
 class GisPrepare : public frana::test::TestFolder {

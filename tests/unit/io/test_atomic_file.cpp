@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "common/error_message.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 
@@ -111,14 +112,10 @@ TEST_F(AtomicFile, ParentThatIsARegularFileThrowsInputErrorNamingTheTarget) {
     const fs::path blocker = dir_ / "not_a_folder";
     write_text_atomically(blocker, "I am a file");
     const fs::path target = blocker / "sub" / "out.txt";
-    try {
-        write_text_atomically(target, "x");
-        FAIL() << "expected InputError";
-    } catch (const InputError& e) {
-        const std::string what = e.what();
-        EXPECT_EQ(what.rfind(target.string() + ": cannot write (", 0), 0U) << what;
-        EXPECT_EQ(what.back(), ')') << what;
-    }
+    const std::string what =
+        frana::test::input_error_of([&] { write_text_atomically(target, "x"); });
+    EXPECT_EQ(what.rfind(target.string() + ": cannot write (", 0), 0U) << what;
+    EXPECT_EQ(what.back(), ')') << what;
     EXPECT_EQ(read_text(blocker), "I am a file");
     EXPECT_EQ(listing(), std::vector<std::string>{"not_a_folder"});
 }

@@ -7,12 +7,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "common/error_message.hpp"
 #include "common/test_folder.hpp"
 #include "core/error.hpp"
 #include "io/case_toml.hpp"
 
 namespace fi = frana::io;
 namespace fm = frana::model;
+namespace ft = frana::test;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
@@ -46,14 +48,9 @@ fm::CaseSpec parse(const Parts& p) {
     return fi::parse_case(p.text(), case_file);
 }
 
-/// The InputError message of parsing `text`, or a marker that no error was raised.
+/// The InputError message of parsing `text`, or ft::no_input_error.
 std::string error_of(const std::string& text) {
-    try {
-        (void)fi::parse_case(text, case_file);
-    } catch (const frana::InputError& e) {
-        return e.what();
-    }
-    return "<no error>";
+    return ft::input_error_of([&] { return fi::parse_case(text, case_file); });
 }
 std::string error_of(const Parts& p) {
     return error_of(p.text());
@@ -61,8 +58,7 @@ std::string error_of(const Parts& p) {
 
 /// The message starts with "FILE: KEY: " and is one line.
 void expect_error_at(const std::string& message, const std::string& key) {
-    EXPECT_THAT(message, StartsWith(case_file.string() + ": " + key + ": "));
-    EXPECT_THAT(message, Not(HasSubstr("\n")));
+    ft::expect_one_line_at(message, case_file.string() + ": " + key);
 }
 
 const char* const full_case = R"toml(
@@ -392,12 +388,8 @@ TEST(CaseToml, LoadCaseReadsTheFileAndKeepsItsPath) {
 
 TEST(CaseToml, MissingFileCannotBeRead) {
     const std::filesystem::path file = "/nonexistent/frana/no_such.toml";
-    try {
-        (void)fi::load_case(file);
-        FAIL() << "no error for a missing file";
-    } catch (const frana::InputError& e) {
-        EXPECT_EQ(std::string(e.what()), file.string() + ": cannot read the case file");
-    }
+    EXPECT_EQ(ft::input_error_of([&] { return fi::load_case(file); }),
+              file.string() + ": cannot read the case file");
 }
 
 TEST(CaseToml, SyntaxErrorGivesFileLineAndColumn) {
@@ -839,19 +831,13 @@ protected:
         }
     }
     [[nodiscard]] std::string error_of(const std::string& mesh) const {
-        Parts p = with_basal("[[basal]]\nmesh = \"" + mesh + "\"\n" + both_laws);
-        try {
-            (void)fi::parse_case(p.text(), dir_ / "case.toml");
-        } catch (const frana::InputError& e) {
-            return e.what();
-        }
-        return "<no error>";
+        const Parts p = with_basal("[[basal]]\nmesh = \"" + mesh + "\"\n" + both_laws);
+        return ft::input_error_of([&] { return fi::parse_case(p.text(), dir_ / "case.toml"); });
     }
     void expect_error(const std::string& mesh, const std::string& text) const {
         const std::string message = error_of(mesh);
-        EXPECT_THAT(message, StartsWith((dir_ / "case.toml").string() + ": basal[1].mesh: "));
+        ft::expect_one_line_at(message, (dir_ / "case.toml").string() + ": basal[1].mesh");
         EXPECT_THAT(message, HasSubstr(text)) << message;
-        EXPECT_THAT(message, Not(HasSubstr("\n")));
     }
 };
 
@@ -874,7 +860,7 @@ TEST_F(CaseTomlBasalMesh, ADiscIsReadRelativeToTheCase) {
     for (int j = 0; j < 3; ++j)
         for (int i = 0; i < 3; ++i) faces.push_back(quad(i, j));
     obj("floor.obj", grid_vertices(), faces);
-    EXPECT_EQ(error_of("floor.obj"), "<no error>");
+    EXPECT_EQ(error_of("floor.obj"), ft::no_input_error);
     Parts p = with_basal("[[basal]]\nmesh = \"floor.obj\"\n" + both_laws);
     const fm::CaseSpec spec = fi::parse_case(p.text(), dir_ / "case.toml");
     const auto* mesh = std::get_if<fm::MeshWall>(&spec.basal.at(0).geometry);
@@ -1074,12 +1060,7 @@ const std::string quick_and_paper = "quick = {spacing = 0.025, dt = 2.5e-3}\n"
                                     "paper = {spacing = 0.01, dt = 5e-4, dt_max = 5e-4, end = 2}\n";
 
 std::string error_at_resolution(const Parts& p, const std::string& resolution) {
-    try {
-        (void)fi::parse_case(p.text(), case_file, resolution);
-    } catch (const frana::InputError& e) {
-        return e.what();
-    }
-    return "<no error>";
+    return ft::input_error_of([&] { return fi::parse_case(p.text(), case_file, resolution); });
 }
 
 } // namespace
@@ -1204,7 +1185,7 @@ TEST(CaseTomlResolution, EveryBadEntryNamesItsKey) {
     t.time = "dt = 1e-3\ndt_max = 5e-4\n";
     expect_error_at(error_of(t), "time.dt_max");
     t.tail = "[resolution]\nquick = {dt_max = 1e-3}\n";
-    EXPECT_EQ(error_of(t), "<no error>");
+    EXPECT_EQ(error_of(t), ft::no_input_error);
     // The block-size check uses the chosen spacing.
     expect_error_at(error_at_resolution(with_resolutions("quick = {spacing = 0.06}\n"), "quick"),
                     "block[1]");

@@ -6,11 +6,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "common/error_message.hpp"
 #include "core/error.hpp"
 #include "io/case_toml.hpp"
 
 namespace fi = frana::io;
 namespace fm = frana::model;
+namespace ft = frana::test;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
@@ -72,12 +74,7 @@ slip = [{material = "rock", h_slip = 0.5, friction_angle = 25}]
 )toml";
 
 std::string error_of(const std::string& text) {
-    try {
-        (void)fi::parse_case(text, case_file);
-    } catch (const frana::InputError& e) {
-        return e.what();
-    }
-    return "<no error>";
+    return ft::input_error_of([&] { return fi::parse_case(text, case_file); });
 }
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
@@ -152,7 +149,7 @@ TEST(CaseTomlGis, MistakesNameTheirKey) {
                 StartsWith(file + "basal[1].slip[1].h_slip: -0.5 is out of range"));
     EXPECT_THAT(error_of(head + "[numerics]\nspacing = 5\n" + gis),
                 StartsWith(file + "numerics.spacing: 5 differs from gis.spacing = 10"));
-    EXPECT_EQ(error_of(head + "[numerics]\nspacing = 10\n" + gis), "<no error>");
+    EXPECT_EQ(error_of(head + "[numerics]\nspacing = 10\n" + gis), ft::no_input_error);
     EXPECT_THAT(error_of(head + gis + "[[wall]]\nbox = [[0, 0, 0], [1, 1, 1]]\n"),
                 StartsWith(file + "wall: [[wall]] cannot be combined with [gis]"));
 }

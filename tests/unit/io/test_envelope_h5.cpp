@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include "common/error_message.hpp"
 #include "common/test_folder.hpp"
 #include "core/error.hpp"
 #include "core/exit_codes.hpp"
@@ -67,12 +68,7 @@ bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
 }
 
 std::string error_of(const std::filesystem::path& file) {
-    try {
-        (void)fi::read_envelope(file);
-    } catch (const frana::InputError& e) {
-        return e.what();
-    }
-    return "no error";
+    return frana::test::input_error_of([&] { return fi::read_envelope(file); });
 }
 
 } // namespace
@@ -145,13 +141,8 @@ TEST_F(EnvelopeH5, MismatchedSizesAreRefusedBeforeWriting) {
     fi::EnvelopeData d = sample();
     d.max_flow_height.pop_back();
     const auto file = dir_ / "envelope.h5";
-    try {
-        fi::write_envelope(file, d);
-        FAIL() << "no error";
-    } catch (const frana::InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("max_flow_height has 5 values"), std::string::npos)
-            << e.what();
-    }
+    const std::string what = frana::test::input_error_of([&] { fi::write_envelope(file, d); });
+    EXPECT_NE(what.find("max_flow_height has 5 values"), std::string::npos) << what;
     EXPECT_FALSE(std::filesystem::exists(file));
 
     d = sample();

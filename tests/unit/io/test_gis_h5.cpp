@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/error_message.hpp"
 #include "common/test_folder.hpp"
 #include "core/error.hpp"
 #include "io/gis_h5.hpp"
@@ -64,12 +65,8 @@ TEST_F(GisH5, AStateWithoutGisDataIsAClearError) {
     fi::StateHeader header;
     const auto file = dir_ / "plain.h5";
     fi::write_state(file, header, cloud);
-    try {
-        (void)fi::read_gis_data(file);
-        FAIL() << "no error";
-    } catch (const frana::InputError& e) {
-        EXPECT_EQ(std::string(e.what()), file.string() + ": cannot read /gis");
-    }
+    EXPECT_EQ(frana::test::input_error_of([&] { return fi::read_gis_data(file); }),
+              file.string() + ": cannot read /gis");
 }
 
 TEST_F(GisH5, InitialVtuCarriesTheOriginAndCrs) {

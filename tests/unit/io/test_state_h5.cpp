@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "common/error_message.hpp"
 #include "common/test_folder.hpp"
 
 #include <algorithm>
@@ -33,7 +34,6 @@
 
 namespace fs = std::filesystem;
 using frana::index_t;
-using frana::InputError;
 using frana::Vec3;
 using frana::io::read_state;
 using frana::io::SolverArray;
@@ -44,6 +44,7 @@ using frana::model::Flags;
 using frana::model::NodeFlag;
 using frana::model::NodeInit;
 using frana::model::ParticleCloud;
+using frana::test::input_error_of;
 
 namespace {
 
@@ -194,18 +195,6 @@ void expect_same_cloud(const ParticleCloud& a, const ParticleCloud& b) {
     EXPECT_EQ(bits(a.area()), bits(b.area()));
     EXPECT_EQ(bits(a.acceleration()), bits(b.acceleration()));
     EXPECT_EQ(bits(a.pressure_rate()), bits(b.pressure_rate()));
-}
-
-/// Runs `f`, which must throw InputError; returns its message.
-template <typename F>
-std::string input_error_of(F&& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "no InputError thrown";
-    return {};
 }
 
 } // namespace

@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "../surface_fixtures.hpp"
+#include "common/error_message.hpp"
 #include "common/test_folder.hpp"
 #include "core/error.hpp"
 #include "io/case_toml.hpp"
@@ -31,22 +32,16 @@ constexpr real roundoff = 1e-14;
 
 class SurfaceMesh : public ft::TestFolder {
 protected:
-    /// The InputError message of loading `file`, or a marker that none was raised.
+    /// The InputError message of loading `file`, or ft::no_input_error.
     static std::string error_of(const std::filesystem::path& file) {
-        try {
-            (void)fi::load_surface(file);
-        } catch (const frana::InputError& e) {
-            return e.what();
-        }
-        return "<no error>";
+        return ft::input_error_of([&] { return fi::load_surface(file); });
     }
     void write(const std::string& name, const std::string& text) const {
         std::ofstream(dir_ / name, std::ios::binary) << text;
     }
     /// The message starts with the file's name and is one line.
     void expect_error_naming(const std::string& message, const std::string& name) const {
-        EXPECT_THAT(message, StartsWith((dir_ / name).string() + ": "));
-        EXPECT_THAT(message, Not(HasSubstr("\n")));
+        ft::expect_one_line_at(message, (dir_ / name).string());
     }
 };
 
@@ -156,12 +151,7 @@ TEST_F(SurfaceMesh, CaseFileMeshWallIsReadFromTheCaseFolder) {
     EXPECT_FALSE(spec.walls[0].slip);
 
     const auto error = [&](const std::string& wall) {
-        try {
-            (void)fi::parse_case(base + wall, case_file);
-        } catch (const frana::InputError& e) {
-            return std::string(e.what());
-        }
-        return std::string("<no error>");
+        return ft::input_error_of([&] { return fi::parse_case(base + wall, case_file); });
     };
     std::string m = error("[[wall]]\nmesh = \"geometry/absent.stl\"\n");
     EXPECT_THAT(m, StartsWith(case_file.string() + ": wall[1].mesh: " +

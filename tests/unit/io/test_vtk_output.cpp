@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "common/error_message.hpp"
 #include "common/test_folder.hpp"
 
 #include <algorithm>
@@ -55,14 +56,8 @@ std::string xml_header(const fs::path& file) {
 
 /// read_vtu(file) must throw an InputError whose one-line message starts with the file name.
 void expect_read_error_naming(const fs::path& file) {
-    try {
-        (void)read_vtu(file);
-        ADD_FAILURE() << "expected InputError";
-    } catch (const InputError& e) {
-        const std::string what = e.what();
-        EXPECT_EQ(what.rfind(file.string() + ": ", 0), 0U) << what;
-        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-    }
+    frana::test::expect_one_line_at(frana::test::input_error_of([&] { return read_vtu(file); }),
+                                    file.string());
 }
 
 constexpr NodeFlag wall = NodeFlag::wall;
@@ -272,23 +267,15 @@ TEST_F(VtkOutput, UnwritablePathThrowsInputErrorNamingTheFile) {
     const fs::path blocker = dir_ / "plain_file";
     std::ofstream(blocker) << "x";
     const fs::path file = blocker / "step.vtu";
-    try {
-        write_vtu(file, cube_cloud(), cube_mesh(), 0);
-        FAIL() << "expected InputError";
-    } catch (const InputError& e) {
-        EXPECT_EQ(std::string(e.what()).rfind(file.string() + ": cannot write (", 0), 0U)
-            << e.what();
-    }
+    const std::string what =
+        frana::test::input_error_of([&] { write_vtu(file, cube_cloud(), cube_mesh(), 0); });
+    EXPECT_EQ(what.rfind(file.string() + ": cannot write (", 0), 0U) << what;
 }
 
 TEST_F(VtkOutput, ReadingAMissingFileThrowsInputErrorNamingIt) {
     const fs::path file = dir_ / "absent.vtu";
-    try {
-        (void)read_vtu(file);
-        FAIL() << "expected InputError";
-    } catch (const InputError& e) {
-        EXPECT_EQ(std::string(e.what()).rfind(file.string() + ": ", 0), 0U) << e.what();
-    }
+    const std::string what = frana::test::input_error_of([&] { return read_vtu(file); });
+    EXPECT_EQ(what.rfind(file.string() + ": ", 0), 0U) << what;
 }
 
 TEST_F(VtkOutput, ReadingGarbageThrowsInputError) {
@@ -323,12 +310,8 @@ TEST_F(VtkOutput, ReadingAFileWithoutAPressureArrayThrowsInputErrorNamingIt) {
     ASSERT_NE(at, std::string::npos);
     text.replace(at, 15, "Name=\"pressurX\""); // same length: the binary offsets stay valid
     std::ofstream(file, std::ios::binary) << text;
-    try {
-        (void)read_vtu(file);
-        FAIL() << "expected InputError";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("'pressure'"), std::string::npos) << e.what();
-    }
+    const std::string what = frana::test::input_error_of([&] { return read_vtu(file); });
+    EXPECT_NE(what.find("'pressure'"), std::string::npos) << what;
 }
 
 TEST_F(VtkOutput, PvdListsStepsInOrderAndASecondStepKeepsTheFirst) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "common/error_message.hpp"
 #include "common/tolerances.hpp"
 #include "core/error.hpp"
 #include "fixtures.hpp"
@@ -133,12 +134,8 @@ TEST(Delaunay, RejectsTooFewNaNDuplicateAndCoplanarPoints) {
     const auto expect_error = [&](std::vector<Vec3> x, const std::string& words) {
         std::vector<index_t> ids(x.size());
         for (std::size_t i = 0; i < x.size(); ++i) ids[i] = static_cast<index_t>(i);
-        try {
-            t.tessellate(x, ids, 1, m);
-            ADD_FAILURE() << "no error for " << words;
-        } catch (const frana::InputError& e) {
-            EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
-        }
+        const std::string what = frana::test::input_error_of([&] { t.tessellate(x, ids, 1, m); });
+        EXPECT_NE(what.find(words), std::string::npos) << what << " (expected " << words << ")";
     };
     expect_error({}, "at least 4");
     expect_error({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, "at least 4");

@@ -9,6 +9,7 @@
 #include <string>
 #include <variant>
 
+#include "common/error_message.hpp"
 #include "core/error.hpp"
 #include "io/case_toml.hpp"
 #include "model/SlidingSurface.hpp"
@@ -142,12 +143,8 @@ material = "sand"
 )toml";
 
 std::string error_of(const std::string& block) {
-    try {
-        (void)fi::parse_case(case_head + block, "case.toml");
-    } catch (const frana::InputError& e) {
-        return e.what();
-    }
-    return "<no error>";
+    return frana::test::input_error_of(
+        [&] { return fi::parse_case(case_head + block, "case.toml"); });
 }
 
 TEST(LayerShape, CaseFileKeys) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/error_message.hpp"
 #include "core/error.hpp"
 #include "model/rheology.hpp"
 
@@ -66,13 +67,9 @@ TEST(Rheology, FrictionalYieldInSimpleShearIsAlphaPTanPhiOverRootThree) {
 TEST(Rheology, CheckNamesTheMaterialAndTheKey) {
     auto m = material(fmo::Rheology::frictional);
     m.friction_angle = 95;
-    try {
-        fmo::check_material(m, N, "material[2]");
-        FAIL() << "no error";
-    } catch (const frana::InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("material[2].friction_angle"), std::string::npos)
-            << e.what();
-    }
+    const std::string what =
+        frana::test::input_error_of([&] { fmo::check_material(m, N, "material[2]"); });
+    EXPECT_NE(what.find("material[2].friction_angle"), std::string::npos) << what;
     auto b = material(fmo::Rheology::bingham);
     b.yield_stress = -1;
     EXPECT_THROW(fmo::check_material(b, N, "material[1]"), frana::InputError);

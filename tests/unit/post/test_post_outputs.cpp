@@ -18,6 +18,7 @@
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 
+#include "common/error_message.hpp"
 #include "common/test_folder.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
@@ -201,13 +202,8 @@ TEST_F(PostOutputs, GeoTiffsCarryTheCrs) {
 
 TEST_F(PostOutputs, BadInputIsRefusedBeforeAnythingIsWritten) {
     const fs::path out = dir_ / "out";
-    const auto error = [](const fp::PostOptions& o) -> std::string {
-        try {
-            (void)fp::postprocess(o);
-        } catch (const frana::InputError& e) {
-            return e.what();
-        }
-        return "no error";
+    const auto error = [](const fp::PostOptions& o) {
+        return frana::test::input_error_of([&] { return fp::postprocess(o); });
     };
     fs::create_directories(out);
     EXPECT_EQ(error({out, {}, {}, std::nullopt, false}),

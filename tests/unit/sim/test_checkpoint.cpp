@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "common/error_message.hpp"
 #include "common/test_folder.hpp"
 
 #include <cmath>
@@ -118,12 +119,7 @@ protected:
     }
 
     std::string input_error_of(const fs::path& file, const std::string& hash = "0123456789abcdef") {
-        try {
-            (void)read_checkpoint(file, spec_, hash);
-        } catch (const frana::InputError& e) {
-            return e.what();
-        }
-        return "no InputError";
+        return frana::test::input_error_of([&] { return read_checkpoint(file, spec_, hash); });
     }
 
     frana::model::CaseSpec spec_;

@@ -7,6 +7,7 @@
 #include <iterator>
 #include <string>
 
+#include "common/error_message.hpp"
 #include "core/error.hpp"
 #include "sim/growing_csv.hpp"
 
@@ -68,13 +69,9 @@ TEST_F(GrowingCsvTest, ResumeWithoutAFileStartsAfresh) {
 
 TEST_F(GrowingCsvTest, ResumeRefusesTheFileOfAnotherCase) {
     write(dir_ / "probes.csv", "time,other\n0,1\n");
-    try {
-        (void)GrowingCsv::resume(dir_ / "probes.csv", "time,a", 0, 1.0);
-        FAIL() << "no InputError";
-    } catch (const frana::InputError& e) {
-        const std::string msg = e.what();
-        EXPECT_NE(msg.find("probes.csv: its header is not \"time,a\""), std::string::npos) << msg;
-    }
+    const std::string msg = frana::test::input_error_of(
+        [&] { return GrowingCsv::resume(dir_ / "probes.csv", "time,a", 0, 1.0); });
+    EXPECT_NE(msg.find("probes.csv: its header is not \"time,a\""), std::string::npos) << msg;
     EXPECT_EQ(read(dir_ / "probes.csv"), "time,other\n0,1\n"); // untouched
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "common/error_message.hpp"
 #include "core/error.hpp"
 #include "solve/LinearSolver.hpp"
 
@@ -262,13 +263,9 @@ TEST(LinearSolver, CgAmgNeedsFewIterationsOnA2dLaplacian) {
 }
 
 TEST(LinearSolver, UnknownNameIsAnInputErrorListingTheValidOnes) {
-    try {
-        (void)fs::make_linear_solver("pardiso");
-        FAIL() << "no error";
-    } catch (const frana::InputError& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find("numerics.solver"), std::string::npos) << what;
-        EXPECT_NE(what.find("cg_jacobi"), std::string::npos) << what;
-        EXPECT_NE(what.find("cg_amg"), std::string::npos) << what;
-    }
+    const std::string what =
+        frana::test::input_error_of([] { return fs::make_linear_solver("pardiso"); });
+    EXPECT_NE(what.find("numerics.solver"), std::string::npos) << what;
+    EXPECT_NE(what.find("cg_jacobi"), std::string::npos) << what;
+    EXPECT_NE(what.find("cg_amg"), std::string::npos) << what;
 }
