@@ -16,6 +16,7 @@
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 
+#include "common/case_builder.hpp"
 #include "io/case_toml.hpp"
 #include "model/CaseSpec.hpp"
 
@@ -158,12 +159,12 @@ inline Ring circle(double cx, double cy, double r, int n = 256) {
 /// subtables), and loads it.
 inline model::CaseSpec write_case(const std::filesystem::path& dir, const std::string& gis) {
     const std::filesystem::path file = dir / "case.toml";
-    std::ofstream(file) << "[case]\nname = \"gis_test\"\n"
-                           "[[material]]\nname = \"rock\"\nmodel = \"frictional\"\n"
-                           "density = 2500\nviscosity = 1\nfriction_angle = 30\n"
-                           "[[material]]\nname = \"water\"\nmodel = \"newtonian\"\n"
-                           "density = 1000\nviscosity = 1e-3\n"
-                        << gis;
+    std::ofstream(file) << CaseText{.info = "name = \"gis_test\"\n",
+                                    .numerics = "",
+                                    .materials = CaseText::rock + CaseText::water,
+                                    .blocks = "",
+                                    .tail = gis}
+                               .text();
     return io::load_case(file);
 }
 

@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "common/case_builder.hpp"
 #include "common/error_message.hpp"
 #include "common/test_folder.hpp"
 #include "core/error.hpp"
@@ -24,25 +25,7 @@ namespace {
 const std::filesystem::path case_file = "cases/test/case.toml";
 
 /// The sections of a small valid case; a test replaces the one it is about.
-struct Parts {
-    std::string top;
-    std::string info = "name = \"test\"\n";
-    std::string time;
-    std::string output;
-    std::string numerics = "spacing = 0.01\n";
-    std::string materials = "[[material]]\nname = \"water\"\nmodel = \"newtonian\"\n"
-                            "density = 1000\nviscosity = 1e-3\n";
-    std::string blocks = "[[block]]\nmaterial = \"water\"\nbox = [[0, 0, 0], [0.1, 0.1, 0.1]]\n";
-    std::string walls;
-    std::string tail;
-
-    [[nodiscard]] std::string text() const {
-        std::string t = top + "[case]\n" + info;
-        if (!time.empty()) t += "[time]\n" + time;
-        if (!output.empty()) t += "[output]\n" + output;
-        return t + "[numerics]\n" + numerics + materials + blocks + walls + tail;
-    }
-};
+using Parts = ft::CaseText;
 
 fm::CaseSpec parse(const Parts& p) {
     return fi::parse_case(p.text(), case_file);

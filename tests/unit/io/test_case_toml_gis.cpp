@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "common/case_builder.hpp"
 #include "common/error_message.hpp"
 #include "core/error.hpp"
 #include "io/case_toml.hpp"
@@ -20,21 +21,12 @@ namespace {
 
 const std::filesystem::path case_file = "cases/valley/case.toml";
 
-const std::string head = R"toml(
-[case]
-name = "valley"
-[[material]]
-name = "rock"
-model = "frictional"
-density = 2500
-viscosity = 1
-friction_angle = 30
-[[material]]
-name = "water"
-model = "newtonian"
-density = 1000
-viscosity = 1e-3
-)toml";
+/// [case] and the materials, no [numerics] (the spacing is gis.spacing) and no blocks.
+const std::string head = ft::CaseText{.info = "name = \"valley\"\n",
+                                      .numerics = "",
+                                      .materials = ft::CaseText::rock + ft::CaseText::water,
+                                      .blocks = ""}
+                             .text();
 
 const std::string gis = R"toml(
 [gis]

@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "../surface_fixtures.hpp"
+#include "common/case_builder.hpp"
 #include "common/error_message.hpp"
 #include "common/test_folder.hpp"
 #include "core/error.hpp"
@@ -132,10 +133,7 @@ TEST_F(SurfaceMesh, BadFilesAreOneLineNamingTheFile) {
 TEST_F(SurfaceMesh, CaseFileMeshWallIsReadFromTheCaseFolder) {
     std::filesystem::create_directories(dir_ / "geometry");
     ft::write_binary_stl(dir_ / "geometry" / "column.stl", ft::cube_mesh(Vec3(0.2, 0, 0), 0.1));
-    const std::string base = "[case]\nname = \"t\"\n[numerics]\nspacing = 0.01\n"
-                             "[[material]]\nname = \"water\"\nmodel = \"newtonian\"\n"
-                             "density = 1000\nviscosity = 1e-3\n[[block]]\nmaterial = \"water\"\n"
-                             "box = [[0, 0, 0], [0.1, 0.1, 0.1]]\n";
+    const std::string base = ft::CaseText{.info = "name = \"t\"\n"}.text();
     const auto case_file = dir_ / "case.toml";
     const fmo::CaseSpec spec = fi::parse_case(
         base + "[[wall]]\nmesh = \"geometry/column.stl\"\nvelocity = [0.1, 0, 0]\n", case_file);

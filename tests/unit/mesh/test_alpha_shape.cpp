@@ -2,6 +2,7 @@
 
 #include <numbers>
 
+#include "common/case_builder.hpp"
 #include "common/tolerances.hpp"
 #include "fixtures.hpp"
 #include "mesh/alpha_shape.hpp"
@@ -49,15 +50,14 @@ struct SphereOnPlane {
     fmo::CaseSpec spec;
     fmo::ParticleCloud cloud;
     SphereOnPlane() {
-        spec.numerics.spacing = h;
-        spec.materials.add({.name = "water"});
-        fmo::Wall floor;
-        floor.geometry = fmo::PlaneWall{Vec3::Zero(), Vec3::UnitZ(), {-1.5, -1.5}, {1.5, 1.5}};
-        spec.walls.push_back(floor);
         fmo::Block b;
         b.material = 0;
         b.shape = fmo::Sphere{Vec3(0, 0, R), R};
-        spec.blocks.push_back(b);
+        spec = ft::CaseBuilder(h)
+                   .material({.name = "water"})
+                   .plane({Vec3::Zero(), Vec3::UnitZ(), {-1.5, -1.5}, {1.5, 1.5}})
+                   .block(b)
+                   .spec();
         cloud = fmo::seed_particles(spec);
     }
 };
@@ -110,12 +110,11 @@ TEST(AlphaShape, SphereOnWallPlaneKeepsItsVolumeAndFindsItsSurface) {
 namespace {
 /// An L-shaped prism: [0,2]x[0,1] plus [0,1]x[1,2], 0.5 thick, on the cubic lattice.
 fmo::ParticleCloud l_shape(real h) {
-    fmo::CaseSpec spec;
-    spec.numerics.spacing = h;
-    spec.materials.add({.name = "mud"});
-    spec.blocks.push_back(ft::box_block(Vec3(0, 0, 0), Vec3(2, 1, 0.5)));
-    spec.blocks.push_back(ft::box_block(Vec3(0, 1, 0), Vec3(1, 2, 0.5)));
-    return fmo::seed_particles(spec);
+    return fmo::seed_particles(ft::CaseBuilder(h)
+                                   .material({.name = "mud"})
+                                   .box(Vec3(0, 0, 0), Vec3(2, 1, 0.5), fmo::Lattice::cubic)
+                                   .box(Vec3(0, 1, 0), Vec3(1, 2, 0.5), fmo::Lattice::cubic)
+                                   .spec());
 }
 
 /// Kept volume reaching into the notch x > 1, y > 1, beyond the corner's own triangles.
@@ -188,14 +187,12 @@ TEST(AlphaShape, BlockAtRestRetessellatedHundredTimesKeepsItsVolume) {
 
 TEST(AlphaShape, TetsInsideAWallAndMadeOnlyOfWallNodesAreDropped) {
     // Water in an open box tank: the wall nodes of the floor and sides are tessellated with it.
-    fmo::CaseSpec spec;
     const real h = 0.05;
-    spec.numerics.spacing = h;
-    spec.materials.add({.name = "water"});
-    fmo::Wall tank;
-    tank.geometry = fmo::BoxWall{fmo::Box{Vec3::Zero(), Vec3(1, 0.5, 0.5)}, true};
-    spec.walls.push_back(tank);
-    spec.blocks.push_back(ft::box_block(Vec3::Zero(), Vec3(0.4, 0.5, 0.3)));
+    const fmo::CaseSpec spec = ft::CaseBuilder(h)
+                                   .material({.name = "water"})
+                                   .tank(Vec3::Zero(), Vec3(1, 0.5, 0.5))
+                                   .box(Vec3::Zero(), Vec3(0.4, 0.5, 0.3), fmo::Lattice::cubic)
+                                   .spec();
     auto cloud = fmo::seed_particles(spec);
     fm::Mesher mesher(ft::mesher_params(h));
     const auto& m = mesher.remesh(cloud, fmo::case_solids(spec));
@@ -232,13 +229,11 @@ TEST(AlphaShape, SliversBetweenWaterAndWallsMakeNoFreeSurface) {
     // cospherical cubes, whose Delaunay split has flat slivers next to the walls. A sliver
     // against a wall is on the wall's side, so no water node below the surface is free.
     const real h = 0.01, W = 0.1, H = 0.1;
-    fmo::CaseSpec spec;
-    spec.numerics.spacing = h;
-    spec.materials.add({.name = "water"});
-    fmo::Wall tank;
-    tank.geometry = fmo::BoxWall{fmo::Box{Vec3::Zero(), Vec3(W, W, 1.5 * H)}, true};
-    spec.walls.push_back(tank);
-    spec.blocks.push_back(ft::box_block(Vec3::Zero(), Vec3(W, W, H)));
+    const fmo::CaseSpec spec = ft::CaseBuilder(h)
+                                   .material({.name = "water"})
+                                   .tank(Vec3::Zero(), Vec3(W, W, 1.5 * H))
+                                   .box(Vec3::Zero(), Vec3(W, W, H), fmo::Lattice::cubic)
+                                   .spec();
     auto cloud = fmo::seed_particles(spec);
     fm::Mesher mesher(ft::mesher_params(h));
     const auto& m = mesher.remesh(cloud, fmo::case_solids(spec));
@@ -263,12 +258,11 @@ struct TankFixture {
     fmo::CaseSpec spec;
     fmo::ParticleCloud cloud;
     explicit TankFixture(bool drop_wedges) {
-        spec.numerics.spacing = h;
-        spec.materials.add({.name = "water"});
-        fmo::Wall tank;
-        tank.geometry = fmo::BoxWall{fmo::Box{Vec3::Zero(), Vec3(W, W, 1.5 * H)}, true};
-        spec.walls.push_back(tank);
-        spec.blocks.push_back(ft::box_block(Vec3::Zero(), Vec3(W, W, H), fmo::Lattice::jittered));
+        spec = ft::CaseBuilder(h)
+                   .material({.name = "water"})
+                   .tank(Vec3::Zero(), Vec3(W, W, 1.5 * H))
+                   .box(Vec3::Zero(), Vec3(W, W, H), fmo::Lattice::jittered)
+                   .spec();
         cloud = fmo::seed_particles(spec);
         auto params = ft::mesher_params(h);
         params.alpha_shape.drop_contact_wedges = drop_wedges;
@@ -311,13 +305,12 @@ TEST(AlphaShape, ThinFilmOnTheFloorIsNotTakenForAWedge) {
     // One layer of nodes above a floor of wall nodes: every moving node is on the free surface,
     // but the floor lies on the fluid side of it, so the film keeps its tets.
     const real h = 0.01;
-    fmo::CaseSpec spec;
-    spec.numerics.spacing = h;
-    spec.materials.add({.name = "water"});
-    fmo::Wall floor;
-    floor.geometry = fmo::PlaneWall{Vec3::Zero(), Vec3(0, 0, 1), {-0.005, -0.005}, {0.105, 0.105}};
-    spec.walls.push_back(floor);
-    spec.blocks.push_back(ft::box_block(Vec3(0, 0, 0.5 * h), Vec3(0.1, 0.1, 1.4 * h)));
+    const fmo::CaseSpec spec =
+        ft::CaseBuilder(h)
+            .material({.name = "water"})
+            .plane({Vec3::Zero(), Vec3(0, 0, 1), {-0.005, -0.005}, {0.105, 0.105}})
+            .box(Vec3(0, 0, 0.5 * h), Vec3(0.1, 0.1, 1.4 * h), fmo::Lattice::cubic)
+            .spec();
     auto cloud = fmo::seed_particles(spec);
     fm::Mesher mesher(ft::mesher_params(h));
     mesher.remesh(cloud, fmo::case_solids(spec));

@@ -9,6 +9,7 @@
 #include <string>
 #include <variant>
 
+#include "common/case_builder.hpp"
 #include "common/error_message.hpp"
 #include "core/error.hpp"
 #include "io/case_toml.hpp"
@@ -127,20 +128,13 @@ TEST(LayerShape, BedOneNodeLayerThickOnAnInclinedSurface) {
     EXPECT_NEAR(volume, 0.5 * l.volume(), 1e-12);
 }
 
-const std::string case_head = R"toml(
-[case]
-name = "t"
-[numerics]
-spacing = 0.01
-[[material]]
-name = "sand"
-model = "frictional"
-density = 1420
-viscosity = 1
-friction_angle = 32
-[[block]]
-material = "sand"
-)toml";
+/// A case of one block of sand, up to the block's shape.
+const std::string case_head =
+    frana::test::CaseText{.info = "name = \"t\"\n",
+                          .materials = "[[material]]\nname = \"sand\"\nmodel = \"frictional\"\n"
+                                       "density = 1420\nviscosity = 1\nfriction_angle = 32\n",
+                          .blocks = "[[block]]\nmaterial = \"sand\"\n"}
+        .text();
 
 std::string error_of(const std::string& block) {
     return frana::test::input_error_of(

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "../surface_fixtures.hpp"
+#include "common/case_builder.hpp"
 #include "model/Wall.hpp"
 #include "model/seeding.hpp"
 #include "model/surface_sampling.hpp"
@@ -375,15 +376,11 @@ TEST(MeshWall, SeedingClipsABlockAroundACubeObstacle) {
     // A 21^3 cubic lattice at h = 0.01 around the cube [0.05, 0.15]^3: its 11^3 lattice points
     // inside or on the cube go (on the faces the wall nodes serve), the others stay.
     const real h = 0.01;
-    fmo::CaseSpec spec;
-    spec.numerics.spacing = h;
-    spec.materials.add({.name = "water"});
-    fmo::Block b;
-    b.material = 0;
-    b.shape = fmo::Box{Vec3::Zero(), Vec3::Constant(0.2)};
-    b.lattice = fmo::Lattice::cubic;
-    spec.blocks.push_back(b);
-    spec.walls.push_back(mesh_wall(ft::cube_mesh(Vec3::Constant(0.05), 0.1)));
+    const fmo::CaseSpec spec = ft::CaseBuilder(h)
+                                   .material({.name = "water"})
+                                   .box(Vec3::Zero(), Vec3::Constant(0.2), fmo::Lattice::cubic)
+                                   .wall(mesh_wall(ft::cube_mesh(Vec3::Constant(0.05), 0.1)))
+                                   .spec();
     const fmo::ParticleCloud cloud = fmo::seed_particles(spec);
     const index_t walls = cloud.count(fmo::NodeFlag::wall);
     EXPECT_EQ(walls, 602);
@@ -400,17 +397,12 @@ TEST(MeshWall, ObstacleNodesGiveWayToTheFloorItStandsIn) {
     // bottom nodes lie in the floor's solid and the 40 nodes of its ring at z = 0 on floor
     // nodes; the other 602 - 161 = 441 stay, beside the floor's 21 x 21.
     const real h = 0.01;
-    fmo::CaseSpec spec;
-    spec.numerics.spacing = h;
-    spec.materials.add({.name = "water"});
-    fmo::Block b;
-    b.material = 0;
-    b.shape = fmo::Box{Vec3(0, 0, 0), Vec3(0.2, 0.2, 0.05)};
-    spec.blocks.push_back(b);
-    spec.walls.push_back(mesh_wall(ft::cube_mesh(Vec3(0.05, 0.05, -0.01), 0.1)));
-    fmo::Wall floor;
-    floor.geometry = fmo::PlaneWall{Vec3::Zero(), Vec3::UnitZ(), {0, 0}, {0.2, 0.2}};
-    spec.walls.push_back(floor);
+    const fmo::CaseSpec spec = ft::CaseBuilder(h)
+                                   .material({.name = "water"})
+                                   .box(Vec3(0, 0, 0), Vec3(0.2, 0.2, 0.05), fmo::Lattice::jittered)
+                                   .wall(mesh_wall(ft::cube_mesh(Vec3(0.05, 0.05, -0.01), 0.1)))
+                                   .plane({Vec3::Zero(), Vec3::UnitZ(), {0, 0}, {0.2, 0.2}})
+                                   .spec();
     const fmo::ParticleCloud cloud = fmo::seed_particles(spec);
     index_t on_floor = 0, on_cube = 0;
     for (index_t i = 0; i < cloud.size(); ++i) {

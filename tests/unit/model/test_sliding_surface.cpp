@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../surface_fixtures.hpp"
+#include "common/case_builder.hpp"
 #include "common/test_folder.hpp"
 #include "io/surface_mesh.hpp"
 #include "model/SlidingSurface.hpp"
@@ -310,18 +311,14 @@ TEST(SlidingSurfaceSeeding, RampOntoAFloorUnderABlock) {
     // A 45 degree ramp z = -x for x in [-0.5, 0] meets the floor z = 0, which reaches 0.1 under
     // the ramp; a block straddles the ramp's foot.
     const real h = 0.05;
-    fmo::CaseSpec spec;
-    spec.numerics.spacing = h;
-    spec.materials.add({.name = "sand"});
-    fmo::Block b;
-    b.material = 0;
-    b.shape = fmo::Box{Vec3(-0.3, 0, 0), Vec3(0.3, 0.2, 0.4)};
-    b.lattice = fmo::Lattice::cubic;
-    spec.blocks.push_back(b);
-    spec.basal.push_back(plane_surface(Vec3::Zero(), Vec3(1, 0, 1), {-0.5 * std::sqrt(2.0), 0},
-                                       {0, 0.2}, "basal[1]"));
-    spec.basal.push_back(
-        plane_surface(Vec3::Zero(), Vec3::UnitZ(), {-0.1, 0}, {0.5, 0.2}, "basal[2]"));
+    const fmo::CaseSpec spec =
+        ft::CaseBuilder(h)
+            .material({.name = "sand"})
+            .box(Vec3(-0.3, 0, 0), Vec3(0.3, 0.2, 0.4), fmo::Lattice::cubic)
+            .basal(plane_surface(Vec3::Zero(), Vec3(1, 0, 1), {-0.5 * std::sqrt(2.0), 0}, {0, 0.2},
+                                 "basal[1]"))
+            .basal(plane_surface(Vec3::Zero(), Vec3::UnitZ(), {-0.1, 0}, {0.5, 0.2}, "basal[2]"))
+            .spec();
     const fmo::ParticleCloud cloud = fmo::seed_particles(spec);
     const fmo::Solids solids = fmo::case_solids(spec);
     ASSERT_EQ(solids.surfaces().size(), 2U);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "common/case_builder.hpp"
 #include "common/error_message.hpp"
 #include "common/test_folder.hpp"
 
@@ -30,31 +31,19 @@ using frana::real;
 using frana::Vec3;
 using namespace frana::sim;
 
-constexpr const char* case_text = R"(
-[case]
-name = "checkpointed"
-[time]
-end = 1.0
-dt = 1e-3
-[numerics]
-spacing = 0.01
-[[material]]
-name = "water"
-model = "newtonian"
-density = 1000
-viscosity = 1e-3
-[[material]]
+/// The small case (a 0.1 m box of water at h = 0.01 m) with a second material, a wall and probes.
+const std::string case_text =
+    frana::test::CaseText{.info = "name = \"checkpointed\"\n",
+                          .time = "end = 1.0\ndt = 1e-3\n",
+                          .materials = frana::test::CaseText::water + R"([[material]]
 name = "mud"
 model = "bingham"
 density = 1800
 viscosity = 10
 yield_stress = 100
-[[block]]
-material = "water"
-box = [[0, 0, 0], [0.1, 0.1, 0.1]]
-[[wall]]
-box = [[0, 0, 0], [1, 1, 1]]
-[[probe]]
+)",
+                          .walls = "[[wall]]\nbox = [[0, 0, 0], [1, 1, 1]]\n",
+                          .tail = R"([[probe]]
 name = "front"
 kind = "front"
 material = "mud"
@@ -63,7 +52,8 @@ axis = "x"
 name = "c"
 kind = "centroid"
 material = "water"
-)";
+)"}
+        .text();
 
 std::string read(const fs::path& file) {
     std::ifstream in(file, std::ios::binary);
