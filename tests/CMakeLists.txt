@@ -1,11 +1,13 @@
 include(GoogleTest)
 
-# What the unit and verification tests share (tests/common), included as "common/...": the
-# case runner, the test folders and the tolerances.
-add_library(frana_test_common INTERFACE)
-target_include_directories(frana_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(frana_test_common INTERFACE frana_lib GTest::gtest)
-target_compile_definitions(frana_test_common INTERFACE
+# What the unit and verification tests share (tests/common): the InputError message checks,
+# the case builders, the tank driver, the case runner, the test folders and the tolerances.
+# Its headers are included as "common/...".
+file(GLOB FRANA_TEST_COMMON_SOURCES CONFIGURE_DEPENDS common/*.cpp)
+add_library(frana_test_common STATIC ${FRANA_TEST_COMMON_SOURCES})
+target_include_directories(frana_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(frana_test_common PUBLIC frana_lib GTest::gtest)
+target_compile_definitions(frana_test_common PUBLIC
   FRANA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FRANA_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 
 # Unit tests (label `unit`, seconds): one executable, the tree mirrors src/.

@@ -4,22 +4,19 @@
 // `frana run` does, and remeshes every step.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "common/tolerances.hpp"
-#include "mesh/Mesher.hpp"
-#include "mesh/boundary.hpp"
-#include "model/seeding.hpp"
-#include "solve/FractionalStep.hpp"
+#include "common/case_builder.hpp"
+#include "common/tank_driver.hpp"
 
 namespace {
 using frana::index_t;
 using frana::real;
 using frana::Vec3;
-namespace fm = frana::mesh;
 namespace fmo = frana::model;
-namespace fs = frana::solve;
+namespace ft = frana::test;
 
 struct TankRun {
     real bottom_pressure = 0;
@@ -31,43 +28,24 @@ struct TankRun {
 /// pressure is fixed only up to a constant (FractionalStep::pin_floating_pressures).
 TankRun run_tank(bool incremental, real end_time, bool closed = false) {
     const real h = 0.01, H = 0.1, W = 0.1, g = 9.81, rho = 1000;
-    fmo::CaseSpec spec;
-    spec.numerics.spacing = h;
-    spec.materials.add({.name = "water", .density = rho, .viscosity = 1e-3});
-    fmo::Wall tank;
-    tank.geometry = closed ? fmo::BoxWall{fmo::Box{Vec3::Zero(), Vec3(W, W, H)}, false}
-                           : fmo::BoxWall{fmo::Box{Vec3::Zero(), Vec3(W, W, 1.5 * H)}, true};
-    spec.walls.push_back(tank);
-    fmo::Block water;
-    water.material = 0;
-    water.shape = fmo::Box{Vec3::Zero(), Vec3(W, W, H)};
-    water.lattice = fmo::Lattice::jittered;
-    spec.blocks.push_back(water);
-    auto cloud = fmo::seed_particles(spec);
-    const auto solids = fmo::case_solids(spec);
-
-    fm::MesherParams mp;
-    mp.spacing = h;
-    mp.alpha_shape.alpha = 1.4;
-    fm::Mesher mesher(mp);
-    fs::FractionalStepParams sp;
-    sp.dt = 2e-3;
-    sp.incremental = incremental;
-    sp.gravity = Vec3(0, 0, -g);
-    fs::FractionalStep scheme(sp, spec.materials, spec.walls);
-
-    const auto& first = mesher.remesh(cloud, solids);
-    const real v0 = fm::kept_volume_by_material(first, cloud, 1)[0];
-    scheme.initial_pressure(cloud, first);
+    ft::TankDriver tank(
+        ft::CaseBuilder(h)
+            .material({.name = "water", .density = rho, .viscosity = 1e-3})
+            .tank(Vec3::Zero(), closed ? Vec3(W, W, H) : Vec3(W, W, 1.5 * H), !closed)
+            .box(Vec3::Zero(), Vec3(W, W, H), fmo::Lattice::jittered)
+            .spec(),
+        2e-3, incremental);
+    const real v0 = tank.start_volume()[0];
+    tank.initial_pressure();
     TankRun out;
-    const int steps = static_cast<int>(std::lround(end_time / sp.dt));
-    for (int s = 0; s < steps; ++s) {
-        scheme.advance(cloud, mesher.remesh(cloud, solids));
+    const auto& cloud = tank.cloud();
+    const int steps = static_cast<int>(std::lround(end_time / tank.dt()));
+    tank.run(steps, [&](int) {
         for (index_t i = 0; i < cloud.size(); ++i)
             if (!cloud.is_fixed(i))
                 out.max_speed = std::max(out.max_speed, cloud.velocity()[i].norm());
-    }
-    out.volume_ratio = fm::kept_volume_by_material(mesher.remesh(cloud, solids), cloud, 1)[0] / v0;
+    });
+    out.volume_ratio = tank.kept_volume()[0] / v0;
     // Bottom pressure: the floor nodes away from the side walls.
     real sum = 0;
     int count = 0;

@@ -19,18 +19,15 @@
 #include <limits>
 #include <utility>
 
-#include "mesh/Mesher.hpp"
-#include "mesh/boundary.hpp"
-#include "model/seeding.hpp"
-#include "solve/FractionalStep.hpp"
+#include "common/case_builder.hpp"
+#include "common/tank_driver.hpp"
 
 namespace {
 using frana::index_t;
 using frana::real;
 using frana::Vec3;
-namespace fm = frana::mesh;
 namespace fmo = frana::model;
-namespace fs = frana::solve;
+namespace ft = frana::test;
 
 constexpr real h = 0.01, W = 0.1, H1 = 0.05, H2 = 0.05, g = 9.81;
 constexpr real rho1 = 1000, rho2 = 1800;
@@ -76,51 +73,30 @@ std::pair<real, real> max_moving_speed(const fmo::ParticleCloud& cloud, real z_m
 } // namespace
 
 TEST(TwoFluidHydrostatics, PressureFollowsBothLayersAndTheInterfaceStaysFlat) {
-    fmo::CaseSpec spec;
-    spec.numerics.spacing = h;
-    spec.materials.add({.name = "water", .density = rho1, .viscosity = 1e-3, .water = true});
-    spec.materials.add({.name = "mud", .density = rho2, .viscosity = 1.0});
-    fmo::Wall tank;
-    tank.geometry = fmo::BoxWall{fmo::Box{Vec3::Zero(), Vec3(W, W, 1.5 * (H1 + H2))}, true};
-    spec.walls.push_back(tank);
-    fmo::Block dense; // first: the water block is clipped by it on the shared face
-    dense.material = 1;
-    dense.shape = fmo::Box{Vec3::Zero(), Vec3(W, W, H2)};
-    dense.lattice = fmo::Lattice::jittered;
-    dense.jitter = jitter;
-    spec.blocks.push_back(dense);
-    fmo::Block water;
-    water.material = 0;
-    water.shape = fmo::Box{Vec3(0, 0, H2), Vec3(W, W, H1 + H2)};
-    water.lattice = fmo::Lattice::jittered;
-    water.jitter = jitter;
-    spec.blocks.push_back(water);
-    auto cloud = fmo::seed_particles(spec);
-    const auto solids = fmo::case_solids(spec);
-
-    fm::MesherParams mp;
-    mp.spacing = h;
-    mp.alpha_shape.alpha = 1.4;
-    fm::Mesher mesher(mp);
-    fs::FractionalStepParams sp;
-    sp.dt = 2e-3;
-    sp.gravity = Vec3(0, 0, -g);
-    fs::FractionalStep scheme(sp, spec.materials, spec.walls);
-
-    const auto& first = mesher.remesh(cloud, solids);
-    const auto v0 = fm::kept_volume_by_material(first, cloud, 2);
+    // The dense block first: the water block is clipped by it on the shared face.
+    fmo::CaseSpec spec =
+        ft::CaseBuilder(h)
+            .material({.name = "water", .density = rho1, .viscosity = 1e-3, .water = true})
+            .material({.name = "mud", .density = rho2, .viscosity = 1.0})
+            .tank(Vec3::Zero(), Vec3(W, W, 1.5 * (H1 + H2)))
+            .box(Vec3::Zero(), Vec3(W, W, H2), fmo::Lattice::jittered, 1)
+            .box(Vec3(0, 0, H2), Vec3(W, W, H1 + H2), fmo::Lattice::jittered, 0)
+            .spec();
+    for (auto& b : spec.blocks) b.jitter = jitter;
+    ft::TankDriver tank(std::move(spec), 2e-3);
+    const auto& cloud = tank.cloud();
+    const auto v0 = tank.start_volume();
     const Levels start = levels(cloud);
-    scheme.initial_pressure(cloud, first);
+    tank.initial_pressure();
     real max_speed = 0, max_inner = 0, late_inner = 0;
     constexpr int steps = 500; // 1 s
-    for (int s = 0; s < steps; ++s) {
-        scheme.advance(cloud, mesher.remesh(cloud, solids));
+    tank.run(steps, [&](int s) {
         const auto [anywhere, inner] = max_moving_speed(cloud, H2 + 0.5 * H1);
         max_speed = std::max(max_speed, anywhere);
         max_inner = std::max(max_inner, inner);
         if (s >= steps - 100) late_inner = std::max(late_inner, inner);
-    }
-    const auto v1 = fm::kept_volume_by_material(mesher.remesh(cloud, solids), cloud, 2);
+    });
+    const auto v1 = tank.kept_volume();
     const Levels end = levels(cloud);
 
     // The reference: each material's mesh volume as a layer over the tank's cross-section.
