@@ -8,12 +8,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/error_message.hpp"
+#include "common/test_folder.hpp"
+#include "common/tolerances.hpp"
 #include "core/error.hpp"
 #include "gis/prepare.hpp"
 #include "model/flags.hpp"
-#include "tolerances.hpp"
 #include "unit/gis/gis_fixtures.hpp"
-#include "unit/test_folder.hpp"
 
 namespace fg = frana::gis;
 namespace ft = frana::test::gis;
@@ -54,12 +55,7 @@ std::string gis_head(const std::string& dem = "dem.tif") {
 }
 
 std::string error_of(const frana::model::CaseSpec& spec) {
-    try {
-        (void)fg::prepare_case(spec);
-    } catch (const frana::InputError& e) {
-        return e.what();
-    }
-    return "<no error>";
+    return frana::test::input_error_of([&] { return fg::prepare_case(spec); });
 }
 
 class GisPrepare : public frana::test::TestFolder {

@@ -6,11 +6,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "common/case_builder.hpp"
+#include "common/error_message.hpp"
 #include "core/error.hpp"
 #include "io/case_toml.hpp"
 
 namespace fi = frana::io;
 namespace fm = frana::model;
+namespace ft = frana::test;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
@@ -18,21 +21,12 @@ namespace {
 
 const std::filesystem::path case_file = "cases/valley/case.toml";
 
-const std::string head = R"toml(
-[case]
-name = "valley"
-[[material]]
-name = "rock"
-model = "frictional"
-density = 2500
-viscosity = 1
-friction_angle = 30
-[[material]]
-name = "water"
-model = "newtonian"
-density = 1000
-viscosity = 1e-3
-)toml";
+/// [case] and the materials, no [numerics] (the spacing is gis.spacing) and no blocks.
+const std::string head = ft::CaseText{.info = "name = \"valley\"\n",
+                                      .numerics = "",
+                                      .materials = ft::CaseText::rock + ft::CaseText::water,
+                                      .blocks = ""}
+                             .text();
 
 const std::string gis = R"toml(
 [gis]
@@ -72,12 +66,7 @@ slip = [{material = "rock", h_slip = 0.5, friction_angle = 25}]
 )toml";
 
 std::string error_of(const std::string& text) {
-    try {
-        (void)fi::parse_case(text, case_file);
-    } catch (const frana::InputError& e) {
-        return e.what();
-    }
-    return "<no error>";
+    return ft::input_error_of([&] { return fi::parse_case(text, case_file); });
 }
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
@@ -152,7 +141,7 @@ TEST(CaseTomlGis, MistakesNameTheirKey) {
                 StartsWith(file + "basal[1].slip[1].h_slip: -0.5 is out of range"));
     EXPECT_THAT(error_of(head + "[numerics]\nspacing = 5\n" + gis),
                 StartsWith(file + "numerics.spacing: 5 differs from gis.spacing = 10"));
-    EXPECT_EQ(error_of(head + "[numerics]\nspacing = 10\n" + gis), "<no error>");
+    EXPECT_EQ(error_of(head + "[numerics]\nspacing = 10\n" + gis), ft::no_input_error);
     EXPECT_THAT(error_of(head + gis + "[[wall]]\nbox = [[0, 0, 0], [1, 1, 1]]\n"),
                 StartsWith(file + "wall: [[wall]] cannot be combined with [gis]"));
 }

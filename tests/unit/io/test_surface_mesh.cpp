@@ -9,7 +9,9 @@
 #include <variant>
 
 #include "../surface_fixtures.hpp"
-#include "../test_folder.hpp"
+#include "common/case_builder.hpp"
+#include "common/error_message.hpp"
+#include "common/test_folder.hpp"
 #include "core/error.hpp"
 #include "io/case_toml.hpp"
 #include "io/surface_mesh.hpp"
@@ -31,22 +33,16 @@ constexpr real roundoff = 1e-14;
 
 class SurfaceMesh : public ft::TestFolder {
 protected:
-    /// The InputError message of loading `file`, or a marker that none was raised.
+    /// The InputError message of loading `file`, or ft::no_input_error.
     static std::string error_of(const std::filesystem::path& file) {
-        try {
-            (void)fi::load_surface(file);
-        } catch (const frana::InputError& e) {
-            return e.what();
-        }
-        return "<no error>";
+        return ft::input_error_of([&] { return fi::load_surface(file); });
     }
     void write(const std::string& name, const std::string& text) const {
         std::ofstream(dir_ / name, std::ios::binary) << text;
     }
     /// The message starts with the file's name and is one line.
     void expect_error_naming(const std::string& message, const std::string& name) const {
-        EXPECT_THAT(message, StartsWith((dir_ / name).string() + ": "));
-        EXPECT_THAT(message, Not(HasSubstr("\n")));
+        ft::expect_one_line_at(message, (dir_ / name).string());
     }
 };
 
@@ -137,10 +133,7 @@ TEST_F(SurfaceMesh, BadFilesAreOneLineNamingTheFile) {
 TEST_F(SurfaceMesh, CaseFileMeshWallIsReadFromTheCaseFolder) {
     std::filesystem::create_directories(dir_ / "geometry");
     ft::write_binary_stl(dir_ / "geometry" / "column.stl", ft::cube_mesh(Vec3(0.2, 0, 0), 0.1));
-    const std::string base = "[case]\nname = \"t\"\n[numerics]\nspacing = 0.01\n"
-                             "[[material]]\nname = \"water\"\nmodel = \"newtonian\"\n"
-                             "density = 1000\nviscosity = 1e-3\n[[block]]\nmaterial = \"water\"\n"
-                             "box = [[0, 0, 0], [0.1, 0.1, 0.1]]\n";
+    const std::string base = ft::CaseText{.info = "name = \"t\"\n"}.text();
     const auto case_file = dir_ / "case.toml";
     const fmo::CaseSpec spec = fi::parse_case(
         base + "[[wall]]\nmesh = \"geometry/column.stl\"\nvelocity = [0.1, 0, 0]\n", case_file);
@@ -156,12 +149,7 @@ TEST_F(SurfaceMesh, CaseFileMeshWallIsReadFromTheCaseFolder) {
     EXPECT_FALSE(spec.walls[0].slip);
 
     const auto error = [&](const std::string& wall) {
-        try {
-            (void)fi::parse_case(base + wall, case_file);
-        } catch (const frana::InputError& e) {
-            return std::string(e.what());
-        }
-        return std::string("<no error>");
+        return ft::input_error_of([&] { return fi::parse_case(base + wall, case_file); });
     };
     std::string m = error("[[wall]]\nmesh = \"geometry/absent.stl\"\n");
     EXPECT_THAT(m, StartsWith(case_file.string() + ": wall[1].mesh: " +

@@ -9,6 +9,8 @@
 #include <string>
 #include <variant>
 
+#include "common/case_builder.hpp"
+#include "common/error_message.hpp"
 #include "core/error.hpp"
 #include "io/case_toml.hpp"
 #include "model/SlidingSurface.hpp"
@@ -126,28 +128,17 @@ TEST(LayerShape, BedOneNodeLayerThickOnAnInclinedSurface) {
     EXPECT_NEAR(volume, 0.5 * l.volume(), 1e-12);
 }
 
-const std::string case_head = R"toml(
-[case]
-name = "t"
-[numerics]
-spacing = 0.01
-[[material]]
-name = "sand"
-model = "frictional"
-density = 1420
-viscosity = 1
-friction_angle = 32
-[[block]]
-material = "sand"
-)toml";
+/// A case of one block of sand, up to the block's shape.
+const std::string case_head =
+    frana::test::CaseText{.info = "name = \"t\"\n",
+                          .materials = "[[material]]\nname = \"sand\"\nmodel = \"frictional\"\n"
+                                       "density = 1420\nviscosity = 1\nfriction_angle = 32\n",
+                          .blocks = "[[block]]\nmaterial = \"sand\"\n"}
+        .text();
 
 std::string error_of(const std::string& block) {
-    try {
-        (void)fi::parse_case(case_head + block, "case.toml");
-    } catch (const frana::InputError& e) {
-        return e.what();
-    }
-    return "<no error>";
+    return frana::test::input_error_of(
+        [&] { return fi::parse_case(case_head + block, "case.toml"); });
 }
 
 TEST(LayerShape, CaseFileKeys) {

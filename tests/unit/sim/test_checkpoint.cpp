@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "unit/test_folder.hpp"
+#include "common/case_builder.hpp"
+#include "common/error_message.hpp"
+#include "common/test_folder.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -29,31 +31,19 @@ using frana::real;
 using frana::Vec3;
 using namespace frana::sim;
 
-constexpr const char* case_text = R"(
-[case]
-name = "checkpointed"
-[time]
-end = 1.0
-dt = 1e-3
-[numerics]
-spacing = 0.01
-[[material]]
-name = "water"
-model = "newtonian"
-density = 1000
-viscosity = 1e-3
-[[material]]
+/// The small case (a 0.1 m box of water at h = 0.01 m) with a second material, a wall and probes.
+const std::string case_text =
+    frana::test::CaseText{.info = "name = \"checkpointed\"\n",
+                          .time = "end = 1.0\ndt = 1e-3\n",
+                          .materials = frana::test::CaseText::water + R"([[material]]
 name = "mud"
 model = "bingham"
 density = 1800
 viscosity = 10
 yield_stress = 100
-[[block]]
-material = "water"
-box = [[0, 0, 0], [0.1, 0.1, 0.1]]
-[[wall]]
-box = [[0, 0, 0], [1, 1, 1]]
-[[probe]]
+)",
+                          .walls = "[[wall]]\nbox = [[0, 0, 0], [1, 1, 1]]\n",
+                          .tail = R"([[probe]]
 name = "front"
 kind = "front"
 material = "mud"
@@ -62,7 +52,8 @@ axis = "x"
 name = "c"
 kind = "centroid"
 material = "water"
-)";
+)"}
+        .text();
 
 std::string read(const fs::path& file) {
     std::ifstream in(file, std::ios::binary);
@@ -118,12 +109,7 @@ protected:
     }
 
     std::string input_error_of(const fs::path& file, const std::string& hash = "0123456789abcdef") {
-        try {
-            (void)read_checkpoint(file, spec_, hash);
-        } catch (const frana::InputError& e) {
-            return e.what();
-        }
-        return "no InputError";
+        return frana::test::input_error_of([&] { return read_checkpoint(file, spec_, hash); });
     }
 
     frana::model::CaseSpec spec_;
