@@ -4,7 +4,7 @@
 # readers' own sources are compiled in, so the fuzzer sees their coverage.
 #
 # Harnesses (one frana_fuzz_harness() each, one corpus folder each under corpus/):
-#   fuzz_case_toml   io::parse_case, the case file reader (src/io/case_toml.cpp)
+#   fuzz_case_toml   io::parse_case, the case file reader (src/io/case_toml*.cpp)
 #   fuzz_gis_raster  gis::inspect_raster and gis::resample, the raster reader (gis/raster.cpp)
 #   fuzz_gis_vector  gis::read_paths, centre_lonlat, polygon_envelope and rasterize, the vector
 #                    reader (gis/vector.cpp)
@@ -31,9 +31,10 @@ set(FRANA_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefine
 # The case reader with what it depends on, instrumented for coverage. Mesh walls are read by
 # io/surface_mesh.cpp through VTK; the harness replaces it with stub_surface_mesh.cpp (a case
 # naming a mesh file gets an InputError), so the fuzzer explores the TOML, not VTK.
-# Only the sources the reader calls into (nm of case_toml.cpp.o), to keep the build short.
+# Only the sources the reader calls into (nm of the case_toml*.cpp.o), to keep the build short.
+file(GLOB FRANA_FUZZ_CASE_SOURCES CONFIGURE_DEPENDS ${FRANA_ROOT}/src/io/case_toml*.cpp)
 add_library(frana_fuzz_case STATIC
-            ${FRANA_ROOT}/src/io/case_toml.cpp ${FRANA_ROOT}/src/core/error.cpp
+            ${FRANA_FUZZ_CASE_SOURCES} ${FRANA_ROOT}/src/core/error.cpp
             ${FRANA_ROOT}/src/model/Material.cpp ${FRANA_ROOT}/src/model/ProbeSpec.cpp
             stub_surface_mesh.cpp)
 target_include_directories(frana_fuzz_case PUBLIC ${FRANA_ROOT}/src)
