@@ -1,0 +1,278 @@
+// write_state: the state file's writer (layout in io/state_h5.hpp).
+#include "io/state_h5.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstddef>
+#include <cstring>
+#include <set>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+#include "io/hdf5_support.hpp"
+#include "io/state_h5_detail.hpp"
+
+namespace frana::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using h5::file_access;
+using h5::H5Type;
+using h5::Handle;
+using h5::hdf5_reason;
+using h5::QuietErrors;
+using h5::skip_hdf5_exit_cleanup;
+using state_h5::bad_link_name;
+using state_h5::bad_material;
+using state_h5::bad_solver_array;
+using state_h5::coefficients;
+using state_h5::content_hash;
+using state_h5::format_name;
+
+/// Rows per chunk: 768 KiB for an n x 3 double array, within HDF5's default 1 MiB chunk cache.
+constexpr hsize_t chunk_rows = 32768;
+/// Fastest deflate level: after the shuffle filter, the gain of higher levels is small on
+/// particle data (random-looking mantissas) and costs write time at every checkpoint.
+constexpr unsigned deflate_level = 1;
+
+/// Flushes `file` to the storage device: the rename that follows then publishes data that a
+/// crash of the machine cannot take back.
+void sync_to_disk(const fs::path& file, const std::string& target) {
+    const int fd = ::open(file.c_str(), O_RDONLY);
+    if (fd < 0 || ::fsync(fd) != 0) {
+        const std::string reason = std::strerror(errno);
+        if (fd >= 0) ::close(fd);
+        throw InputError(fmt::format("{}: cannot write ({})", target, reason));
+    }
+    ::close(fd);
+}
+
+/// Creates HDF5 objects in one file, turning every failure into InputError naming the object.
+class Writer {
+public:
+    explicit Writer(std::string file) : file_(std::move(file)) {}
+
+    [[noreturn]] void fail(const std::string& object) const {
+        throw InputError(fmt::format("{}: cannot write {} ({})", file_, object, hdf5_reason()));
+    }
+    void check(herr_t status, const std::string& object) const {
+        if (status < 0) fail(object);
+    }
+    [[nodiscard]] Handle make(hid_t id, Handle::Closer close, const std::string& object) const {
+        if (id < 0) fail(object);
+        return {id, close};
+    }
+
+    /// A fixed-length UTF-8 string type of `size` bytes (at least 1), NUL-padded.
+    [[nodiscard]] Handle string_type(std::size_t size, const std::string& object) const {
+        Handle type = make(H5Tcopy(H5T_C_S1), H5Tclose, object);
+        check(H5Tset_size(type.get(), std::max<std::size_t>(size, 1)), object);
+        check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), object);
+        check(H5Tset_cset(type.get(), H5T_CSET_UTF8), object);
+        return type;
+    }
+
+    void attribute(hid_t loc, const std::string& object, const char* name, hid_t file_type,
+                   hid_t memory_type, const void* value, hsize_t count = 1) const {
+        const std::string what = object + " attribute " + name;
+        Handle space =
+            make(count == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &count, nullptr),
+                 H5Sclose, what);
+        Handle attr = make(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                           H5Aclose, what);
+        check(H5Awrite(attr.get(), memory_type, value), what);
+        check(attr.close(), what);
+    }
+    void attribute(hid_t loc, const std::string& object, const char* name,
+                   const std::string& value) const {
+        const Handle type = string_type(value.size(), object + " attribute " + name);
+        std::string padded = value;
+        padded.resize(std::max<std::size_t>(value.size(), 1), '\0');
+        attribute(loc, object, name, type.get(), type.get(), padded.data());
+    }
+    template <typename T>
+    void attribute(hid_t loc, const std::string& object, const char* name, const T& value) const {
+        attribute(loc, object, name, H5Type<T>::file(), H5Type<T>::memory(), &value);
+    }
+
+    /// Dataset `name` in `group` of rows x columns values (1-D if columns == 0).
+    template <typename T>
+    void array(hid_t group, const std::string& path, const char* name, std::span<const T> values,
+               hsize_t columns) const {
+        const int rank = columns == 0 ? 1 : 2;
+        const hsize_t rows = columns == 0 ? values.size() : values.size() / columns;
+        const std::array<hsize_t, 2> dims{rows, columns};
+        Handle space = make(H5Screate_simple(rank, dims.data(), nullptr), H5Sclose, path);
+        Handle dcpl = make(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, path);
+        if (rows > chunk_rows) {
+            const std::array<hsize_t, 2> chunk{chunk_rows, columns};
+            check(H5Pset_chunk(dcpl.get(), rank, chunk.data()), path);
+            if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+                check(H5Pset_shuffle(dcpl.get()), path);
+                check(H5Pset_deflate(dcpl.get(), deflate_level), path);
+            }
+        }
+        Handle dataset = make(H5Dcreate2(group, name, H5Type<T>::file(), space.get(), H5P_DEFAULT,
+                                         dcpl.get(), H5P_DEFAULT),
+                              H5Dclose, path);
+        if (!values.empty())
+            check(H5Dwrite(dataset.get(), H5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                           values.data()),
+                  path);
+        check(dataset.close(), path);
+    }
+
+    void strings(hid_t loc, const std::string& path, const char* name,
+                 const std::vector<std::string>& values) const {
+        std::size_t size = 1;
+        for (const std::string& s : values) size = std::max(size, s.size());
+        std::string packed(size * values.size(), '\0');
+        for (std::size_t i = 0; i < values.size(); ++i)
+            std::copy(values[i].begin(), values[i].end(),
+                      packed.begin() + std::ptrdiff_t(i * size));
+        const hsize_t count = values.size();
+        const Handle type = string_type(size, path);
+        Handle space = make(H5Screate_simple(1, &count, nullptr), H5Sclose, path);
+        Handle dataset = make(
+            H5Dcreate2(loc, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+            H5Dclose, path);
+        if (count > 0)
+            check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()),
+                  path);
+        check(dataset.close(), path);
+    }
+
+    [[nodiscard]] Handle group(hid_t loc, const char* name, const std::string& path) const {
+        return make(H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, path);
+    }
+
+private:
+    std::string file_;
+};
+
+void write_header(const Writer& w, hid_t root, const StateHeader& h) {
+    w.attribute(root, "/", "format", std::string(format_name));
+    w.attribute(root, "/", "format_version", state_format_version);
+    w.attribute(root, "/", "case_name", h.case_name);
+    w.attribute(root, "/", "frana_version", h.frana_version);
+    w.attribute(root, "/", "case_hash", h.case_hash);
+    w.attribute(root, "/", "crs_wkt", h.crs_wkt);
+    w.attribute(root, "/", "origin", H5Type<double>::file(), H5Type<double>::memory(),
+                h.origin.data(), 3);
+    w.attribute(root, "/", "time", h.time);
+    w.attribute(root, "/", "step", h.step);
+    w.attribute(root, "/", "dt", h.dt);
+    w.strings(root, "/materials", "materials", h.material_names);
+}
+
+void write_particles(const Writer& w, hid_t root, const model::ParticleCloud& cloud) {
+    Handle group = w.group(root, "particles", "/particles");
+    const hid_t g = group.get();
+    w.attribute(g, "/particles", "count", static_cast<std::int64_t>(cloud.size()));
+    w.array(g, "/particles/position", "position", coefficients(cloud.position()), 3);
+    w.array(g, "/particles/velocity", "velocity", coefficients(cloud.velocity()), 3);
+    w.array(g, "/particles/pressure", "pressure", cloud.pressure(), 0);
+    w.array(g, "/particles/material", "material", cloud.material(), 0);
+    w.array(g, "/particles/flags", "flags", cloud.flags(), 0);
+    w.array(g, "/particles/volume", "volume", cloud.volume(), 0);
+    w.array(g, "/particles/normal", "normal", coefficients(cloud.normal()), 3);
+    w.array(g, "/particles/boundary", "boundary", cloud.boundary(), 0);
+    w.array(g, "/particles/area", "area", cloud.area(), 0);
+    w.array(g, "/particles/acceleration", "acceleration", coefficients(cloud.acceleration()), 3);
+    w.array(g, "/particles/pressure_rate", "pressure_rate", cloud.pressure_rate(), 0);
+    w.check(group.close(), "/particles");
+}
+
+void write_solver(const Writer& w, hid_t root, std::span<const SolverArray> solver) {
+    if (solver.empty()) return;
+    Handle group = w.group(root, "solver", "/solver");
+    for (const SolverArray& a : solver) {
+        const auto columns = static_cast<hsize_t>(a.columns == 1 ? 0 : a.columns);
+        w.array(group.get(), "/solver/" + a.name, a.name.c_str(), std::span<const real>(a.values),
+                columns);
+    }
+    w.check(group.close(), "/solver");
+}
+
+void write_text(const Writer& w, hid_t root, std::span<const TextList> text) {
+    if (text.empty()) return;
+    Handle group = w.group(root, "text", "/text");
+    for (const TextList& t : text)
+        w.strings(group.get(), "/text/" + t.name, t.name.c_str(), t.values);
+    w.check(group.close(), "/text");
+}
+
+void check_writable(const fs::path& file, const StateHeader& header,
+                    const model::ParticleCloud& cloud, std::span<const SolverArray> solver,
+                    std::span<const TextList> text) {
+    std::string problem = bad_material(cloud.material(), header.material_names.size());
+    std::set<std::string> names;
+    for (const SolverArray& a : solver) {
+        if (problem.empty()) problem = bad_solver_array(a);
+        if (problem.empty() && !names.insert(a.name).second)
+            problem = fmt::format("solver array {} is given twice", a.name);
+    }
+    std::set<std::string> text_names;
+    for (const TextList& t : text) {
+        if (problem.empty()) problem = bad_link_name(t.name, "text list");
+        if (problem.empty() && !text_names.insert(t.name).second)
+            problem = fmt::format("text list {} is given twice", t.name);
+    }
+    if (!problem.empty())
+        throw std::invalid_argument(
+            fmt::format("{}: cannot write state: {}", file.string(), problem));
+}
+
+} // namespace
+
+void write_state(const fs::path& file, const StateHeader& header, const model::ParticleCloud& cloud,
+                 std::span<const SolverArray> solver) {
+    write_state(file, header, cloud, solver, {});
+}
+
+void write_state(const fs::path& file, const StateHeader& header, const model::ParticleCloud& cloud,
+                 std::span<const SolverArray> solver, std::span<const TextList> text) {
+    skip_hdf5_exit_cleanup();
+    check_writable(file, header, cloud, solver, text);
+    const std::string hash = [&] {
+        // The hash follows the order the reader returns: name order.
+        std::vector<SolverArray> s(solver.begin(), solver.end());
+        std::sort(s.begin(), s.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+        std::vector<TextList> t(text.begin(), text.end());
+        std::sort(t.begin(), t.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+        return content_hash(header, cloud, s, t);
+    }();
+    write_atomically(file, [&](const fs::path& tmp) {
+        const QuietErrors quiet;
+        const Writer w(file.string());
+        // The 1.8 format: readable by every HDF5 since 1.8, and it stores attributes larger
+        // than 64 KiB (a long CRS WKT) that the default earliest format refuses.
+        const Handle fapl = w.make(file_access(), H5Pclose, "the file");
+        w.check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "the file");
+        Handle h5 = w.make(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
+                           "the file");
+        {
+            const Handle root = w.make(H5Gopen2(h5.get(), "/", H5P_DEFAULT), H5Gclose, "/");
+            write_header(w, root.get(), header);
+            write_particles(w, root.get(), cloud);
+            write_solver(w, root.get(), solver);
+            write_text(w, root.get(), text);
+            w.attribute(root.get(), "/", "content_hash", hash);
+        }
+        w.check(h5.close(), "the file"); // the final flush: a full disk may only show here
+        sync_to_disk(tmp, file.string());
+    });
+}
+
+} // namespace frana::io
