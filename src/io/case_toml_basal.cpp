@@ -8,9 +8,6 @@
 
 #include <fmt/format.h>
 
-#include "core/error.hpp"
-#include "io/surface_mesh.hpp"
-
 namespace frana::io::case_toml {
 
 namespace {
@@ -53,13 +50,7 @@ index_t rim_loops(const model::TriangleSurface& s) {
 /// to the flow (against gravity on the whole).
 model::MeshWall read_basal_mesh(const Table& t, const model::CaseSpec& spec,
                                 const std::filesystem::path& folder) {
-    model::MeshWall w;
-    w.file = read_path(t, "mesh", folder);
-    try {
-        w.surface = load_surface(w.file);
-    } catch (const InputError& e) {
-        t.fail("mesh", e.what());
-    }
+    model::MeshWall w = read_mesh(t, folder);
     const model::TriangleSurface& s = *w.surface;
     const std::string disc = "one connected surface whose rim is a single closed loop (a "
                              "topological disc: no holes, not closed)";

@@ -11,13 +11,17 @@ namespace frana::io::case_toml {
 
 namespace {
 
+/// The entry's `name`, or KIND[NUMBER] if it has none.
+std::string read_entry_name(const Table& t, std::string_view kind, std::size_t number) {
+    return t.has("name") ? t.required_name("name") : fmt::format("{}[{}]", kind, number);
+}
+
 model::GisRelease read_gis_release(const Table& t, const model::MaterialTable& materials,
                                    const std::filesystem::path& folder, std::size_t number) {
     using Kind = model::GisRelease::Kind;
     t.allow_only({"name", "material", "rupture", "thickness", "polygon", "depth"});
     model::GisRelease r;
-    r.name = fmt::format("release[{}]", number);
-    if (t.has("name")) r.name = t.required_name("name");
+    r.name = read_entry_name(t, "release", number);
     r.material = read_material_name(t, materials);
     const std::string_view kind = t.one_of({"rupture", "thickness", "polygon"}, "body geometry");
     r.kind = kind == "rupture"     ? Kind::rupture
@@ -44,8 +48,7 @@ model::GisReservoir read_gis_reservoir(const Table& t, const model::MaterialTabl
                                        const std::filesystem::path& folder, std::size_t number) {
     t.allow_only({"name", "material", "level", "seed", "seed_lonlat", "polygon"});
     model::GisReservoir r;
-    r.name = fmt::format("reservoir[{}]", number);
-    if (t.has("name")) r.name = t.required_name("name");
+    r.name = read_entry_name(t, "reservoir", number);
     r.material = read_material_name(t, materials);
     r.level = t.required_number("level", finite);
     const std::string_view from = t.one_of({"seed", "seed_lonlat", "polygon"}, "seed");

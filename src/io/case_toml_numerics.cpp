@@ -17,13 +17,9 @@ model::TimeSpec read_time(const Table& t, bool check_dt_max) {
     t.read("adaptive", time.adaptive);
     t.read("courant", {.lo = 0, .hi = 1, .lo_open = true}, time.courant);
     t.read("dt_max", positive, time.dt_max);
-    if (const auto* n = t.get("retries"))
-        time.retries = static_cast<int>(t.reader().integer(*n, t.key("retries"), 0, 20));
+    t.read("retries", 0, 20, time.retries);
     if (check_dt_max && time.dt_max < time.dt)
-        t.fail("dt_max",
-               fmt::format("{}{} is smaller than time.dt = {}", time.dt_max,
-                           t.has("dt_max") ? "" : " (the default)", time.dt),
-               "a number >= time.dt");
+        fail_dt_max_below_dt(t.reader(), time.dt_max, t.has("dt_max"), time.dt);
     return time;
 }
 
@@ -66,9 +62,7 @@ model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
                "the same spacing as gis.spacing, or no numerics.spacing");
     t.read("alpha", {.lo = 1, .lo_open = true}, num.alpha);
     t.read("picard_tol", {.lo = 0, .hi = 1, .lo_open = true, .hi_open = true}, num.picard_tol);
-    if (const auto* n = t.get("picard_max"))
-        num.picard_max = static_cast<int>(
-            t.reader().integer(*n, t.key("picard_max"), 1, std::numeric_limits<int>::max()));
+    t.read("picard_max", 1, std::numeric_limits<int>::max(), num.picard_max);
     t.read("N", positive, num.N);
     t.read("N_slip", positive, num.N_slip);
     t.read("penalty", positive, num.penalty);

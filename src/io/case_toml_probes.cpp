@@ -84,14 +84,7 @@ model::ProbeSpec read_probe(const Table& t, const model::CaseSpec& spec) {
     forbid_for_kind(t, "line", p.kind, {ProbeKind::runup});
     forbid_for_kind(t, "width", p.kind, {ProbeKind::runup});
 
-    if (model::needs_material(p.kind)) {
-        const std::string valid = "one of the declared materials: " + spec.materials.names();
-        const std::string name =
-            t.reader().string(t.required("material", valid), t.key("material"));
-        p.material = spec.materials.find(name);
-        if (p.material == invalid_index)
-            t.fail("material", fmt::format("unknown material \"{}\"", name), valid);
-    }
+    if (model::needs_material(p.kind)) p.material = read_material_name(t, spec.materials);
     if (const auto* n = t.get("axis")) {
         const std::string axis =
             t.reader().choice(*n, t.key("axis"), {"x", "y", "z", "-x", "-y", "-z"});
@@ -99,9 +92,7 @@ model::ProbeSpec read_probe(const Table& t, const model::CaseSpec& spec) {
         p.axis = axis.back() - 'x';
     }
     if (p.kind == ProbeKind::gauge) {
-        const std::string valid = "an array [x, y] of 2 numbers";
-        const auto point = t.reader().vector<2>(t.required("point", valid), t.key("point"), valid);
-        p.point = {point[0], point[1]};
+        p.point = read_point(t, "point");
         p.radius = 2 * spec.numerics.spacing;
         t.read("radius", positive, p.radius);
     }

@@ -239,6 +239,11 @@ public:
     void read(std::string_view k, Vec3& out) const {
         if (const auto* n = get(k)) out = reader_->vector<3>(*n, key(k), "an array of 3 numbers");
     }
+    /// An integer in [lo, hi] (Reader::integer), stored as `Int`.
+    template <typename Int>
+    void read(std::string_view k, std::int64_t lo, std::int64_t hi, Int& out) const {
+        if (const auto* n = get(k)) out = static_cast<Int>(reader_->integer(*n, key(k), lo, hi));
+    }
 
     [[nodiscard]] real required_number(std::string_view k, const Range& range) const {
         return reader_->number(required(k, range.describe()), key(k), range);
@@ -329,8 +334,21 @@ inline index_t read_material_name(const Table& t, const model::MaterialTable& ma
 
 inline std::array<real, 2> read_point(const Table& t, std::string_view k) {
     const std::string valid = "an array [x, y] of 2 numbers";
-    const auto p = t.reader().vector<2>(*t.get(k), t.key(k), valid);
+    const auto p = t.reader().vector<2>(t.required(k, valid), t.key(k), valid);
     return {p[0], p[1]};
+}
+
+/// The surface mesh file named by key `mesh` (a relative path is taken from the case file's
+/// folder), loaded; a file that cannot be read fails at that key.
+inline model::MeshWall read_mesh(const Table& t, const std::filesystem::path& folder) {
+    model::MeshWall w;
+    w.file = read_path(t, "mesh", folder);
+    try {
+        w.surface = load_surface(w.file);
+    } catch (const InputError& e) {
+        t.fail("mesh", e.what());
+    }
+    return w;
 }
 
 } // namespace frana::io::case_toml

@@ -99,11 +99,15 @@ void check_resolutions(const Reader& reader, const Resolutions& res, const model
                         fmt::format("{} is larger than time.dt_max = {}{}", dt, dt_max,
                                     time_dt_max_given ? "" : " (the default)"),
                         fmt::format("a number <= time.dt_max, or a dt_max in {}", at));
-        reader.fail("time.dt_max",
-                    fmt::format("{}{} is smaller than time.dt = {}", dt_max,
-                                time_dt_max_given ? "" : " (the default)", dt),
-                    "a number >= time.dt");
+        fail_dt_max_below_dt(reader, dt_max, time_dt_max_given, dt);
     }
+}
+
+void fail_dt_max_below_dt(const Reader& reader, real dt_max, bool given, real dt) {
+    reader.fail(
+        "time.dt_max",
+        fmt::format("{}{} is smaller than time.dt = {}", dt_max, given ? "" : " (the default)", dt),
+        "a number >= time.dt");
 }
 
 void apply_resolution(const model::Resolution& r, model::CaseSpec& spec) {

@@ -65,6 +65,9 @@ std::optional<std::size_t> choose_resolution(const Reader& reader, const Resolut
 void check_resolutions(const Reader& reader, const Resolutions& res, const model::TimeSpec& time,
                        bool time_dt_max_given, real spacing, real h_gis);
 void apply_resolution(const model::Resolution& r, model::CaseSpec& spec);
+/// Fails at time.dt_max, which is `dt_max` (`given` in [time], else the default) and below
+/// time.dt = `dt`: read_time's check, and check_resolutions' once a resolution is merged in.
+[[noreturn]] void fail_dt_max_below_dt(const Reader& reader, real dt_max, bool given, real dt);
 
 // [gis]: io/case_toml_gis.cpp
 model::GisSpec read_gis(const Table& t, const model::MaterialTable& materials,

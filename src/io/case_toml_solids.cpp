@@ -12,8 +12,6 @@
 
 #include <fmt/format.h>
 
-#include "core/error.hpp"
-#include "io/surface_mesh.hpp"
 #include "model/seeding.hpp"
 
 namespace frana::io::case_toml {
@@ -121,15 +119,7 @@ model::MeshWall read_mesh_wall(const Table& t, const std::filesystem::path& fold
         if (t.has(k))
             t.fail(k, "does not apply to a mesh wall",
                    k == "open_top" ? "open_top only with box" : "extent only with plane");
-    const std::filesystem::path name = t.required_name("mesh");
-    model::MeshWall w;
-    w.file = name.is_absolute() ? name : folder / name;
-    try {
-        w.surface = load_surface(w.file);
-    } catch (const InputError& e) {
-        t.fail("mesh", e.what());
-    }
-    return w;
+    return read_mesh(t, folder);
 }
 
 real smallest_dimension(const model::Shape& shape) {
@@ -189,9 +179,7 @@ model::Block read_block(const Table& t, const model::MaterialTable& materials) {
                         ? model::Lattice::cubic
                         : model::Lattice::jittered;
     t.read("jitter", {.lo = 0, .hi = 0.45}, b.jitter);
-    if (const auto* n = t.get("seed"))
-        b.seed = static_cast<std::uint64_t>(
-            t.reader().integer(*n, t.key("seed"), 0, std::numeric_limits<std::int64_t>::max()));
+    t.read("seed", 0, std::numeric_limits<std::int64_t>::max(), b.seed);
     return b;
 }
 
