@@ -1,20 +1,19 @@
 #include "io/envelope_h5.hpp"
 
-#include <algorithm>
 #include <cstddef>
 #include <cstring>
-#include <functional>
 #include <limits>
 #include <span>
 #include <string>
-#include <system_error>
 #include <utility>
 #include <vector>
 
 #include <fmt/format.h>
 #include <hdf5.h>
 
+#include "io/hdf5_reader.hpp"
 #include "io/hdf5_support.hpp"
+#include "io/hdf5_writer.hpp"
 
 #include "core/error.hpp"
 #include "core/exit_codes.hpp"
@@ -22,8 +21,6 @@
 namespace frana::io {
 
 namespace fs = std::filesystem;
-
-static_assert(sizeof(Vec3) == 3 * sizeof(real), "Vec3 arrays are written as n x 3 doubles");
 
 namespace {
 
@@ -36,18 +33,13 @@ constexpr hsize_t chunk_rows = 32768;
 
 using Id = h5::Handle;
 using Quiet = h5::QuietErrors;
+using h5::coefficients;
 using h5::file_access;
 using h5::H5Type;
-using h5::hdf5_reason;
+using h5::list;
+using h5::Shape;
 using h5::skip_hdf5_exit_cleanup;
-
-std::span<const real> flat(const std::vector<Vec3>& v) {
-    return v.empty() ? std::span<const real>{}
-                     : std::span<const real>(v.front().data(), 3 * v.size());
-}
-std::span<real> flat(std::vector<Vec3>& v) {
-    return v.empty() ? std::span<real>{} : std::span<real>(v.front().data(), 3 * v.size());
-}
+using h5::table;
 
 /// Why the arrays of `d` do not fit together; empty if they do.
 std::string inconsistency(const EnvelopeData& d) {
@@ -87,65 +79,14 @@ std::string inconsistency(const EnvelopeData& d) {
     return p;
 }
 
-/// The shape of a per-node array: a list (1-D, n) or a table (2-D, n x columns).
-struct Shape {
-    bool table = false;
-    hsize_t columns = 1;
-};
-constexpr Shape list{false, 1};
-constexpr Shape table(hsize_t columns) {
-    return {true, columns};
-}
-
 // --- writing ------------------------------------------------------------------------------------
 
-class Writer {
+/// The shared writer, with outputs' failures and no object timestamps, and the per-node arrays
+/// of an envelope.
+class Writer : public h5::Writer<OutputFailure> {
 public:
-    explicit Writer(std::string file) : file_(std::move(file)) {}
+    using h5::Writer<OutputFailure>::Writer;
 
-    [[noreturn]] void fail(const std::string& object) const {
-        throw OutputFailure(fmt::format("{}: cannot write {} ({})", file_, object, hdf5_reason()));
-    }
-    void check(herr_t status, const std::string& object) const {
-        if (status < 0) fail(object);
-    }
-    [[nodiscard]] Id make(hid_t id, Id::Closer close, const std::string& object) const {
-        if (id < 0) fail(object);
-        return {id, close};
-    }
-
-    [[nodiscard]] Id string_type(std::size_t size, const std::string& object) const {
-        Id type = make(H5Tcopy(H5T_C_S1), H5Tclose, object);
-        check(H5Tset_size(type.get(), std::max<std::size_t>(size, 1)), object);
-        check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), object);
-        check(H5Tset_cset(type.get(), H5T_CSET_UTF8), object);
-        return type;
-    }
-
-    void attribute(hid_t loc, const std::string& object, const char* name, hid_t file_type,
-                   hid_t memory_type, const void* value, hsize_t count = 1) const {
-        const std::string what = object + " attribute " + name;
-        const Id space =
-            make(count == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &count, nullptr),
-                 H5Sclose, what);
-        Id attr = make(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                       H5Aclose, what);
-        check(H5Awrite(attr.get(), memory_type, value), what);
-        check(attr.close(), what);
-    }
-    void attribute(hid_t loc, const std::string& object, const char* name,
-                   const std::string& value) const {
-        const Id type = string_type(value.size(), object + " attribute " + name);
-        std::string padded = value;
-        padded.resize(std::max<std::size_t>(value.size(), 1), '\0');
-        attribute(loc, object, name, type.get(), type.get(), padded.data());
-    }
-    template <typename T>
-    void attribute(hid_t loc, const std::string& object, const char* name, const T& value) const {
-        attribute(loc, object, name, H5Type<T>::file(), H5Type<T>::memory(), &value);
-    }
-
-    /// Dataset `path` (named `name` in `group`) of rows x columns values (Shape::list: 1-D).
     /// A creation property list without object timestamps: the same envelope gives the same
     /// bytes (a resumed run and an unbroken one are compared file to file).
     [[nodiscard]] Id untimed(hid_t kind, const std::string& path) const {
@@ -154,6 +95,7 @@ public:
         return plist;
     }
 
+    /// Dataset `path` (named `name` in `group`) of rows x columns values (Shape::list: 1-D).
     template <typename T>
     void array(hid_t group, const std::string& path, const char* name, std::span<const T> values,
                Shape shape, hsize_t rows) const {
@@ -182,212 +124,30 @@ public:
 
     void strings(hid_t loc, const std::string& path, const char* name,
                  const std::vector<std::string>& values) const {
-        std::size_t size = 1;
-        for (const std::string& s : values) size = std::max(size, s.size());
-        std::string packed(size * values.size(), '\0');
-        for (std::size_t i = 0; i < values.size(); ++i)
-            std::copy(values[i].begin(), values[i].end(),
-                      packed.begin() + static_cast<std::ptrdiff_t>(i * size));
-        const hsize_t count = values.size();
-        const Id type = string_type(size, path);
-        const Id space = make(H5Screate_simple(1, &count, nullptr), H5Sclose, path);
         const Id dcpl = untimed(H5P_DATASET_CREATE, path);
-        Id dataset = make(
-            H5Dcreate2(loc, name, type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
-            H5Dclose, path);
-        if (count > 0)
-            check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()),
-                  path);
-        check(dataset.close(), path);
+        h5::Writer<OutputFailure>::strings(loc, path, name, values, dcpl.get());
     }
 
     [[nodiscard]] Id group(hid_t loc, const char* name, const std::string& path) const {
         const Id gcpl = untimed(H5P_GROUP_CREATE, path);
-        return make(H5Gcreate2(loc, name, H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose, path);
+        return h5::Writer<OutputFailure>::group(loc, name, path, gcpl.get());
     }
-
-private:
-    std::string file_;
 };
 
 // --- reading ------------------------------------------------------------------------------------
 
-H5T_conv_ret_t refuse_out_of_range(H5T_conv_except_t, hid_t, hid_t, void*, void*, void*) {
-    return H5T_CONV_ABORT;
-}
-
-class Reader {
+/// The shared reader, and the per-node arrays of an envelope.
+class Reader : public h5::Reader {
 public:
-    explicit Reader(std::string file) : file_(std::move(file)) {}
-
-    [[noreturn]] void fail(const std::string& object, const std::string& problem,
-                           const std::string& valid = {}) const {
-        throw_input_error(file_, object, problem, valid);
-    }
-    [[noreturn]] void fail_hdf5(const std::string& object) const {
-        fail(object, fmt::format("cannot read ({})", hdf5_reason()));
-    }
-    void check(herr_t status, const std::string& object) const {
-        if (status < 0) fail_hdf5(object);
-    }
-    [[nodiscard]] Id make(hid_t id, Id::Closer close, const std::string& object) const {
-        if (id < 0) fail_hdf5(object);
-        return {id, close};
-    }
-
-    [[nodiscard]] bool has_link(hid_t loc, const char* name, const std::string& object) const {
-        const htri_t exists = H5Lexists(loc, name, H5P_DEFAULT);
-        if (exists < 0) fail_hdf5(object);
-        return exists > 0;
-    }
-    [[nodiscard]] bool has_attribute(hid_t loc, const char* name, const std::string& obj) const {
-        const htri_t exists = H5Aexists(loc, name);
-        if (exists < 0) fail_hdf5(obj);
-        return exists > 0;
-    }
-    [[nodiscard]] Id group(hid_t loc, const char* name, const std::string& path) const {
-        if (!has_link(loc, name, path)) fail(path, "missing group");
-        return make(H5Gopen2(loc, name, H5P_DEFAULT), H5Gclose, path);
-    }
-    [[nodiscard]] Id dataset(hid_t loc, const char* name, const std::string& path) const {
-        if (!has_link(loc, name, path)) fail(path, "missing dataset");
-        return make(H5Dopen2(loc, name, H5P_DEFAULT), H5Dclose, path);
-    }
-    [[nodiscard]] Id attribute(hid_t loc, const std::string& object, const char* name) const {
-        if (!has_attribute(loc, name, object + " attribute " + name))
-            fail(object, fmt::format("missing attribute {}", name));
-        return make(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose, object + " attribute " + name);
-    }
-
-    [[nodiscard]] std::vector<hsize_t> shape(hid_t space_id, const std::string& object) const {
-        const Id space(space_id, H5Sclose);
-        if (space.get() < 0) fail_hdf5(object);
-        const int rank = H5Sget_simple_extent_ndims(space.get());
-        if (rank < 0) fail_hdf5(object);
-        if (rank > 2) fail(object, fmt::format("has {} dimensions", rank), "1 or 2");
-        std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
-        if (rank > 0 && H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0)
-            fail_hdf5(object);
-        return dims;
-    }
-
-    void check_class(hid_t type_id, H5T_class_t expected, const std::string& object) const {
-        const Id type(type_id, H5Tclose);
-        if (type.get() < 0) fail_hdf5(object);
-        if (H5Tget_class(type.get()) != expected)
-            fail(object, "has the wrong type",
-                 expected == H5T_FLOAT ? "floating-point numbers" : "integers");
-    }
+    using h5::Reader::Reader;
 
     /// Reads dataset `path` (`name` in `group`), which must have `rows` rows of `shape`.
     template <typename T>
     std::vector<T> array(hid_t group, const std::string& path, const char* name, hsize_t rows,
                          Shape expected, const std::string& why) const {
-        const Id d = dataset(group, name, path);
-        const std::vector<hsize_t> dims = shape(H5Dget_space(d.get()), path);
-        const bool ok = expected.table
-                            ? dims.size() == 2 && dims[0] == rows && dims[1] == expected.columns
-                            : dims.size() == 1 && dims[0] == rows;
-        if (!ok) {
-            std::string actual = dims.empty() ? "a scalar" : std::to_string(dims[0]);
-            if (dims.size() == 2) actual += fmt::format(" x {}", dims[1]);
-            fail(path, fmt::format("has shape {}, inconsistent with {}", actual, why),
-                 expected.table ? fmt::format("{} x {}", rows, expected.columns)
-                                : std::to_string(rows));
-        }
+        const Id d = dataset(group, name, path, rows, expected, why);
         return read<T>(d.get(), rows * expected.columns, path);
     }
-
-    template <typename T>
-    std::vector<T> read(hid_t dataset, hsize_t count, const std::string& path) const {
-        check_class(H5Dget_type(dataset), H5Type<T>::type_class, path);
-        std::vector<T> out(count);
-        if (count == 0) return out;
-        const Id dxpl = make(H5Pcreate(H5P_DATASET_XFER), H5Pclose, path);
-        check(H5Pset_type_conv_cb(dxpl.get(), refuse_out_of_range, nullptr), path);
-        check(H5Dread(dataset, H5Type<T>::memory(), H5S_ALL, H5S_ALL, dxpl.get(), out.data()),
-              path);
-        return out;
-    }
-
-    template <typename T>
-    void attribute(hid_t loc, const std::string& object, const char* name, std::span<T> out) const {
-        const Id attr = attribute(loc, object, name);
-        const std::string what = object + " attribute " + name;
-        check_class(H5Aget_type(attr.get()), H5Type<T>::type_class, what);
-        const std::vector<hsize_t> dims = shape(H5Aget_space(attr.get()), what);
-        const hsize_t count = dims.empty() ? 1 : dims[0];
-        if (dims.size() > 1 || count != out.size())
-            fail(object, fmt::format("attribute {} has the wrong size", name),
-                 fmt::format("{} value{}", out.size(), out.size() == 1 ? "" : "s"));
-        check(H5Aread(attr.get(), H5Type<T>::memory(), out.data()), what);
-    }
-    template <typename T>
-    [[nodiscard]] T scalar(hid_t loc, const std::string& object, const char* name) const {
-        T value{};
-        attribute(loc, object, name, std::span<T>(&value, 1));
-        return value;
-    }
-
-    [[nodiscard]] std::string string(hid_t loc, const std::string& object, const char* name) const {
-        const Id attr = attribute(loc, object, name);
-        const std::string what = object + " attribute " + name;
-        const std::vector<hsize_t> dims = shape(H5Aget_space(attr.get()), what);
-        if (!(dims.empty() || (dims.size() == 1 && dims[0] == 1)))
-            fail(object, fmt::format("attribute {} is not a single string", name));
-        const Id type = make(H5Aget_type(attr.get()), H5Tclose, what);
-        return strings(type.get(), 1, what,
-                       [&](hid_t memory, void* buf) { return H5Aread(attr.get(), memory, buf); })
-            .front();
-    }
-
-    [[nodiscard]] std::vector<std::string> strings(hid_t dataset, const std::string& path) const {
-        const std::vector<hsize_t> dims = shape(H5Dget_space(dataset), path);
-        if (dims.size() != 1) fail(path, "is not a list of strings");
-        const Id type = make(H5Dget_type(dataset), H5Tclose, path);
-        return strings(type.get(), dims[0], path, [&](hid_t memory, void* buf) {
-            return H5Dread(dataset, memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
-        });
-    }
-
-private:
-    using RawRead = std::function<herr_t(hid_t memory_type, void* buffer)>;
-
-    /// Decodes `count` stored strings, fixed- or variable-length.
-    std::vector<std::string> strings(hid_t type, hsize_t count, const std::string& object,
-                                     const RawRead& raw) const {
-        if (H5Tget_class(type) != H5T_STRING) fail(object, "has the wrong type", "strings");
-        std::vector<std::string> out(count);
-        if (count == 0) return out;
-        const htri_t variable = H5Tis_variable_str(type);
-        if (variable < 0) fail_hdf5(object);
-        if (variable > 0) {
-            const Id memory = make(H5Tcopy(H5T_C_S1), H5Tclose, object);
-            check(H5Tset_size(memory.get(), H5T_VARIABLE), object);
-            std::vector<char*> pointers(count, nullptr);
-            check(raw(memory.get(), pointers.data()), object);
-            for (std::size_t i = 0; i < count; ++i) {
-                if (pointers[i] != nullptr) out[i] = pointers[i];
-                H5free_memory(pointers[i]);
-            }
-            return out;
-        }
-        const std::size_t size = H5Tget_size(type);
-        if (size == 0) fail_hdf5(object);
-        const H5T_str_t pad = H5Tget_strpad(type);
-        std::string packed(size * count, '\0');
-        check(raw(type, packed.data()), object);
-        for (std::size_t i = 0; i < count; ++i) {
-            std::string s = packed.substr(i * size, size);
-            if (pad == H5T_STR_NULLTERM) s.resize(std::min(s.find('\0'), s.size()));
-            const char fill = pad == H5T_STR_SPACEPAD ? ' ' : '\0';
-            if (pad != H5T_STR_NULLTERM) s.erase(s.find_last_not_of(fill) + 1);
-            out[i] = std::move(s);
-        }
-        return out;
-    }
-
-    std::string file_;
 };
 
 } // namespace
@@ -444,8 +204,8 @@ void write_envelope(const fs::path& file, const EnvelopeData& data) {
         const auto doubles = [&](const char* name, const std::vector<real>& v, Shape shape) {
             w.array(b, std::string("/basal/") + name, name, std::span<const real>(v), shape, n);
         };
-        w.array(b, "/basal/position", "position", flat(data.position), table(3), n);
-        w.array(b, "/basal/normal", "normal", flat(data.normal), table(3), n);
+        w.array(b, "/basal/position", "position", coefficients(data.position), table(3), n);
+        w.array(b, "/basal/normal", "normal", coefficients(data.normal), table(3), n);
         doubles("area", data.area, list);
         w.array(b, "/basal/surface", "surface", std::span<const std::int32_t>(data.surface), list,
                 n);
@@ -465,14 +225,7 @@ EnvelopeData read_envelope(const fs::path& file) {
     skip_hdf5_exit_cleanup();
     const Quiet quiet;
     const Reader r(file.string());
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec))
-        r.fail({}, fs::exists(file, ec) ? "not a regular file" : "no such file", expected_file);
-    const htri_t is_hdf5 = H5Fis_hdf5(file.c_str());
-    if (is_hdf5 < 0) r.fail_hdf5({});
-    if (is_hdf5 == 0) r.fail({}, "not an HDF5 file", expected_file);
-    const Id fapl = r.make(file_access(), H5Pclose, {});
-    const Id h5 = r.make(H5Fopen(file.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose, {});
+    const Id h5 = r.open_file(file, expected_file);
     const Id root = r.make(H5Gopen2(h5.get(), "/", H5P_DEFAULT), H5Gclose, "/");
     const hid_t g = root.get();
 
@@ -520,7 +273,9 @@ EnvelopeData read_envelope(const fs::path& file) {
         const std::vector<real> v =
             r.array<real>(b, std::string("/basal/") + name, name, n, table(3), per_node);
         out.resize(n);
-        if (n > 0) std::memcpy(flat(out).data(), v.data(), v.size() * sizeof(real));
+        if (n > 0)
+            std::memcpy(coefficients(std::span<Vec3>(out)).data(), v.data(),
+                        v.size() * sizeof(real));
     };
     const auto doubles = [&](const char* name, Shape shape) {
         return r.array<real>(b, std::string("/basal/") + name, name, n, shape,

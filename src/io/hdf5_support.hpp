@@ -1,12 +1,16 @@
 #pragma once
 // HDF5 plumbing shared by the io/ files that read and write HDF5 (state_h5, envelope_h5): the
-// owner of an identifier, the quiet error stack, the error text, the element types and the
-// file access properties. A private header of src/io: nothing outside it includes HDF5.
+// owner of an identifier, the quiet error stack, the error text, the element types, Vec3 arrays as
+// doubles, the shape of an array and the file access properties. A private header of src/io:
+// nothing outside it includes HDF5.
 #include <cstdint>
+#include <span>
 #include <string>
 #include <utility>
 
 #include <hdf5.h>
+
+#include "core/types.hpp"
 
 namespace frana::io::h5 {
 
@@ -92,6 +96,27 @@ struct H5Type<std::uint8_t> {
     static hid_t file() { return H5T_STD_U8LE; }
     static constexpr H5T_class_t type_class = H5T_INTEGER;
 };
+
+static_assert(sizeof(Vec3) == 3 * sizeof(real), "Vec3 arrays are written as n x 3 doubles");
+
+/// The coefficients of an array of Vec3, as the n x 3 doubles they are stored as.
+inline std::span<const real> coefficients(std::span<const Vec3> v) {
+    return v.empty() ? std::span<const real>{}
+                     : std::span<const real>(v.front().data(), 3 * v.size());
+}
+inline std::span<real> coefficients(std::span<Vec3> v) {
+    return v.empty() ? std::span<real>{} : std::span<real>(v.front().data(), 3 * v.size());
+}
+
+/// The shape of an array of `rows` rows: a list (1-D) or a table (2-D, rows x columns).
+struct Shape {
+    bool table = false;
+    hsize_t columns = 1;
+};
+inline constexpr Shape list{false, 1};
+constexpr Shape table(hsize_t columns) {
+    return {true, columns};
+}
 
 /// File access properties: HDF5's advisory file lock where the file system supports it, and
 /// no failure where it does not (some network file systems have no flock).

@@ -8,9 +8,12 @@
 
 #include <fmt/format.h>
 
+#include "io/hdf5_support.hpp"
 #include "io/state_h5_detail.hpp"
 
 namespace frana::io::state_h5 {
+
+using h5::coefficients;
 
 std::string bad_material(std::span<const index_t> material, std::size_t n_names) {
     const auto k = static_cast<index_t>(n_names);
@@ -23,8 +26,8 @@ std::string bad_material(std::span<const index_t> material, std::size_t n_names)
 }
 
 std::string bad_solver_array(const SolverArray& a) {
-    if (a.name.empty() || a.name == "." || a.name.find('/') != std::string::npos)
-        return fmt::format("solver array name \"{}\" is not a valid HDF5 link name", a.name);
+    if (std::string problem = bad_link_name(a.name, "solver array"); !problem.empty())
+        return problem;
     if (a.columns < 1 || a.values.size() % static_cast<std::size_t>(a.columns) != 0)
         return fmt::format("solver array {}: {} values do not fill rows of {} columns", a.name,
                            a.values.size(), a.columns);

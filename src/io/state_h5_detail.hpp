@@ -1,7 +1,7 @@
 #pragma once
 // What the state file's writer and reader (io/state_h5_write.cpp, io/state_h5_read.cpp) share:
-// the format name, the view of Vec3 arrays as doubles, the checks of what a state may hold and
-// the content hash. A private header of src/io.
+// the format name, the checks of what a state may hold and the content hash. A private header of
+// src/io.
 #include <cstddef>
 #include <span>
 #include <string>
@@ -12,18 +12,9 @@
 
 namespace frana::io::state_h5 {
 
-static_assert(sizeof(Vec3) == 3 * sizeof(real), "Vec3 arrays are written as n x 3 doubles");
 static_assert(sizeof(model::Flags) == 1, "flags are written as uint8");
 
 inline constexpr const char* format_name = "frana-state";
-
-inline std::span<const real> coefficients(std::span<const Vec3> v) {
-    return v.empty() ? std::span<const real>{}
-                     : std::span<const real>(v.front().data(), 3 * v.size());
-}
-inline std::span<real> coefficients(std::span<Vec3> v) {
-    return v.empty() ? std::span<real>{} : std::span<real>(v.front().data(), 3 * v.size());
-}
 
 /// Why these material ids cannot go with `n_names` material names; empty if they can.
 std::string bad_material(std::span<const index_t> material, std::size_t n_names);

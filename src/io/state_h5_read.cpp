@@ -2,12 +2,9 @@
 // it reads and the content hash.
 #include "io/state_h5.hpp"
 
-#include <algorithm>
 #include <cstddef>
-#include <functional>
 #include <limits>
 #include <string>
-#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -15,6 +12,7 @@
 #include <hdf5.h>
 
 #include "core/error.hpp"
+#include "io/hdf5_reader.hpp"
 #include "io/hdf5_support.hpp"
 #include "io/state_h5_detail.hpp"
 
@@ -24,199 +22,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using h5::file_access;
-using h5::H5Type;
+using h5::coefficients;
 using h5::Handle;
-using h5::hdf5_reason;
 using h5::QuietErrors;
+using h5::Reader;
 using h5::skip_hdf5_exit_cleanup;
 using state_h5::bad_material;
-using state_h5::coefficients;
 using state_h5::content_hash;
 using state_h5::format_name;
 
-/// Aborts a read instead of clamping when a stored integer does not fit the memory type.
-H5T_conv_ret_t refuse_out_of_range(H5T_conv_except_t, hid_t, hid_t, void*, void*, void*) {
-    return H5T_CONV_ABORT;
-}
-
-/// Opens and reads HDF5 objects of one file, turning every failure or surprise into InputError
-/// "FILE: OBJECT: PROBLEM".
-class Reader {
-public:
-    explicit Reader(std::string file) : file_(std::move(file)) {}
-
-    [[noreturn]] void fail(const std::string& object, const std::string& problem,
-                           const std::string& valid = {}) const {
-        throw_input_error(file_, object, problem, valid);
-    }
-    [[noreturn]] void fail_hdf5(const std::string& object) const {
-        fail(object, fmt::format("cannot read ({})", hdf5_reason()));
-    }
-    void check(herr_t status, const std::string& object) const {
-        if (status < 0) fail_hdf5(object);
-    }
-    [[nodiscard]] Handle make(hid_t id, Handle::Closer close, const std::string& object) const {
-        if (id < 0) fail_hdf5(object);
-        return {id, close};
-    }
-
-    [[nodiscard]] bool has_link(hid_t loc, const char* name, const std::string& object) const {
-        const htri_t exists = H5Lexists(loc, name, H5P_DEFAULT);
-        if (exists < 0) fail_hdf5(object);
-        return exists > 0;
-    }
-    [[nodiscard]] Handle group(hid_t loc, const char* name, const std::string& path) const {
-        if (!has_link(loc, name, path)) fail(path, "missing group");
-        return make(H5Gopen2(loc, name, H5P_DEFAULT), H5Gclose, path);
-    }
-    [[nodiscard]] Handle dataset(hid_t loc, const char* name, const std::string& path) const {
-        if (!has_link(loc, name, path)) fail(path, "missing dataset");
-        return make(H5Dopen2(loc, name, H5P_DEFAULT), H5Dclose, path);
-    }
-    [[nodiscard]] Handle attribute(hid_t loc, const std::string& object, const char* name) const {
-        const std::string what = object + " attribute " + name;
-        const htri_t exists = H5Aexists(loc, name);
-        if (exists < 0) fail_hdf5(what);
-        if (exists == 0) fail(object, fmt::format("missing attribute {}", name));
-        return make(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose, what);
-    }
-
-    /// The dimensions of a dataset's or attribute's dataspace (rank 0 for a scalar).
-    [[nodiscard]] std::vector<hsize_t> shape(hid_t space_id, const std::string& object) const {
-        Handle space(space_id, H5Sclose);
-        if (space.get() < 0) fail_hdf5(object);
-        const int rank = H5Sget_simple_extent_ndims(space.get());
-        if (rank < 0) fail_hdf5(object);
-        if (rank > 2) fail(object, fmt::format("has {} dimensions", rank), "1 or 2");
-        std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
-        if (rank > 0 && H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0)
-            fail_hdf5(object);
-        return dims;
-    }
-
-    /// Fails unless the stored type of `object` (a type id, closed here) is of class `expected`.
-    void check_class(hid_t type_id, H5T_class_t expected, const std::string& object) const {
-        Handle type(type_id, H5Tclose);
-        if (type.get() < 0) fail_hdf5(object);
-        const H5T_class_t actual = H5Tget_class(type.get());
-        if (actual != expected)
-            fail(object, "has the wrong type",
-                 expected == H5T_FLOAT     ? "floating-point numbers"
-                 : expected == H5T_INTEGER ? "integers"
-                                           : "strings");
-    }
-
-    /// Reads every value of a dataset of T into `out` (whose size the caller has checked).
-    template <typename T>
-    void read(hid_t dataset, std::span<T> out, const std::string& path) const {
-        check_class(H5Dget_type(dataset), H5Type<T>::type_class, path);
-        if (out.empty()) return;
-        Handle dxpl = make(H5Pcreate(H5P_DATASET_XFER), H5Pclose, path);
-        check(H5Pset_type_conv_cb(dxpl.get(), refuse_out_of_range, nullptr), path);
-        check(H5Dread(dataset, H5Type<T>::memory(), H5S_ALL, H5S_ALL, dxpl.get(), out.data()),
-              path);
-    }
-
-    /// A numeric attribute of `count` values (1: scalar).
-    template <typename T>
-    void attribute(hid_t loc, const std::string& object, const char* name, std::span<T> out) const {
-        Handle attr = attribute(loc, object, name);
-        const std::string what = object + " attribute " + name;
-        check_class(H5Aget_type(attr.get()), H5Type<T>::type_class, what);
-        const std::vector<hsize_t> dims = shape(H5Aget_space(attr.get()), what);
-        const hsize_t count = dims.empty() ? 1 : dims[0];
-        if (dims.size() > 1 || count != out.size())
-            fail(object, fmt::format("attribute {} has the wrong size", name),
-                 fmt::format("{} value{}", out.size(), out.size() == 1 ? "" : "s"));
-        check(H5Aread(attr.get(), H5Type<T>::memory(), out.data()), what);
-    }
-    template <typename T>
-    [[nodiscard]] T scalar(hid_t loc, const std::string& object, const char* name) const {
-        T value{};
-        attribute(loc, object, name, std::span<T>(&value, 1));
-        return value;
-    }
-
-    [[nodiscard]] std::string string(hid_t loc, const std::string& object, const char* name) const {
-        Handle attr = attribute(loc, object, name);
-        const std::string what = object + " attribute " + name;
-        const std::vector<hsize_t> dims = shape(H5Aget_space(attr.get()), what);
-        if (!(dims.empty() || (dims.size() == 1 && dims[0] == 1)))
-            fail(object, fmt::format("attribute {} is not a single string", name));
-        Handle type = make(H5Aget_type(attr.get()), H5Tclose, what);
-        std::vector<std::string> s = strings(type.get(), 1, what, [&](hid_t memory, void* buf) {
-            return H5Aread(attr.get(), memory, buf);
-        });
-        return std::move(s.front());
-    }
-
-    [[nodiscard]] std::vector<std::string> strings(hid_t dataset, const std::string& path) const {
-        const std::vector<hsize_t> dims = shape(H5Dget_space(dataset), path);
-        if (dims.size() != 1) fail(path, "is not a list of strings");
-        Handle type = make(H5Dget_type(dataset), H5Tclose, path);
-        return strings(type.get(), dims[0], path, [&](hid_t memory, void* buf) {
-            return H5Dread(dataset, memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
-        });
-    }
-
-private:
-    using RawRead = std::function<herr_t(hid_t memory_type, void* buffer)>;
-
-    /// Decodes `count` stored strings of type `type`, fixed- or variable-length.
-    std::vector<std::string> strings(hid_t type, hsize_t count, const std::string& object,
-                                     const RawRead& raw) const {
-        if (H5Tget_class(type) != H5T_STRING) fail(object, "has the wrong type", "strings");
-        std::vector<std::string> out(count);
-        if (count == 0) return out;
-        const htri_t variable = H5Tis_variable_str(type);
-        if (variable < 0) fail_hdf5(object);
-        if (variable > 0) {
-            Handle memory = make(H5Tcopy(H5T_C_S1), H5Tclose, object);
-            check(H5Tset_size(memory.get(), H5T_VARIABLE), object);
-            std::vector<char*> pointers(count, nullptr);
-            check(raw(memory.get(), pointers.data()), object);
-            for (std::size_t i = 0; i < count; ++i) {
-                if (pointers[i] != nullptr) out[i] = pointers[i];
-                H5free_memory(pointers[i]);
-            }
-            return out;
-        }
-        const std::size_t size = H5Tget_size(type);
-        if (size == 0) fail_hdf5(object);
-        const H5T_str_t pad = H5Tget_strpad(type);
-        std::string packed(size * count, '\0');
-        check(raw(type, packed.data()), object);
-        for (std::size_t i = 0; i < count; ++i) {
-            std::string s = packed.substr(i * size, size);
-            if (pad == H5T_STR_NULLTERM) s.resize(std::min(s.find('\0'), s.size()));
-            const char fill = pad == H5T_STR_SPACEPAD ? ' ' : '\0';
-            if (pad != H5T_STR_NULLTERM) s.erase(s.find_last_not_of(fill) + 1);
-            out[i] = std::move(s);
-        }
-        return out;
-    }
-
-    std::string file_;
-};
-
-Handle open_file(const Reader& r, const fs::path& file) {
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec))
-        r.fail({}, fs::exists(file, ec) ? "not a regular file" : "no such file",
-               "a frana state file written by frana prepare or frana run");
-    const htri_t is_hdf5 = H5Fis_hdf5(file.c_str());
-    if (is_hdf5 < 0) r.fail_hdf5({});
-    if (is_hdf5 == 0)
-        r.fail({}, "not an HDF5 file", "a frana state file written by frana prepare or frana run");
-    const Handle fapl = r.make(file_access(), H5Pclose, {});
-    return r.make(H5Fopen(file.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose, {});
-}
-
 StateHeader read_header(const Reader& r, hid_t root) {
-    const htri_t has_format = H5Aexists(root, "format");
-    if (has_format < 0) r.fail_hdf5("/");
-    if (has_format == 0 || r.string(root, "/", "format") != format_name)
+    if (!r.has_attribute(root, "format", "/") || r.string(root, "/", "format") != format_name)
         r.fail({}, "not a frana state file (no attribute format = \"frana-state\" on /)");
     const auto version = r.scalar<std::int32_t>(root, "/", "format_version");
     if (version != state_format_version)
@@ -240,19 +56,9 @@ StateHeader read_header(const Reader& r, hid_t root) {
 /// Opens /particles/NAME and checks that it has `rows` rows of `columns` (0: 1-D).
 Handle particle_array(const Reader& r, hid_t group, const char* name, hsize_t rows,
                       hsize_t columns) {
-    const std::string path = std::string("/particles/") + name;
-    Handle dataset = r.dataset(group, name, path);
-    const std::vector<hsize_t> dims = r.shape(H5Dget_space(dataset.get()), path);
-    const bool ok = columns == 0 ? dims.size() == 1 && dims[0] == rows
-                                 : dims.size() == 2 && dims[0] == rows && dims[1] == columns;
-    if (!ok) {
-        std::string actual = dims.empty() ? "a scalar" : std::to_string(dims[0]);
-        if (dims.size() == 2) actual += fmt::format(" x {}", dims[1]);
-        r.fail(path,
-               fmt::format("has shape {}, inconsistent with /particles count {}", actual, rows),
-               columns == 0 ? std::to_string(rows) : fmt::format("{} x {}", rows, columns));
-    }
-    return dataset;
+    return r.dataset(group, name, std::string("/particles/") + name, rows,
+                     columns == 0 ? h5::list : h5::table(columns),
+                     fmt::format("/particles count {}", rows));
 }
 
 template <typename T>
@@ -318,24 +124,13 @@ std::vector<SolverArray> read_solver(const Reader& r, hid_t root) {
     std::vector<SolverArray> arrays;
     if (!r.has_link(root, "solver", "/solver")) return arrays;
     const Handle group = r.group(root, "solver", "/solver");
-    H5G_info_t info;
-    r.check(H5Gget_info(group.get(), &info), "/solver");
-    for (hsize_t i = 0; i < info.nlinks; ++i) {
-        const ssize_t length = H5Lget_name_by_idx(group.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i,
-                                                  nullptr, 0, H5P_DEFAULT);
-        if (length < 0) r.fail_hdf5("/solver");
-        std::string name(static_cast<std::size_t>(length) + 1, '\0');
-        if (H5Lget_name_by_idx(group.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(),
-                               name.size(), H5P_DEFAULT) < 0)
-            r.fail_hdf5("/solver");
-        name.resize(static_cast<std::size_t>(length));
-
+    for (std::string& name : r.link_names(group.get(), "/solver")) {
         const std::string path = "/solver/" + name;
         const Handle dataset = r.dataset(group.get(), name.c_str(), path);
         const std::vector<hsize_t> dims = r.shape(H5Dget_space(dataset.get()), path);
         if (dims.empty()) r.fail(path, "is a scalar", "rows or rows x columns");
         SolverArray a;
-        a.name = name;
+        a.name = std::move(name);
         if (dims.size() == 2 && dims[1] > static_cast<hsize_t>(std::numeric_limits<index_t>::max()))
             r.fail(path, fmt::format("has {} columns", dims[1]));
         a.columns = dims.size() == 2 ? static_cast<index_t>(dims[1]) : 1;
@@ -346,30 +141,11 @@ std::vector<SolverArray> read_solver(const Reader& r, hid_t root) {
     return arrays;
 }
 
-/// The names of the links in `group` in name order.
-std::vector<std::string> link_names(const Reader& r, hid_t group, const std::string& path) {
-    H5G_info_t info;
-    r.check(H5Gget_info(group, &info), path);
-    std::vector<std::string> names;
-    for (hsize_t i = 0; i < info.nlinks; ++i) {
-        const ssize_t length =
-            H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-        if (length < 0) r.fail_hdf5(path);
-        std::string name(static_cast<std::size_t>(length) + 1, '\0');
-        if (H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(),
-                               H5P_DEFAULT) < 0)
-            r.fail_hdf5(path);
-        name.resize(static_cast<std::size_t>(length));
-        names.push_back(std::move(name));
-    }
-    return names;
-}
-
 std::vector<TextList> read_text(const Reader& r, hid_t root) {
     std::vector<TextList> lists;
     if (!r.has_link(root, "text", "/text")) return lists;
     const Handle group = r.group(root, "text", "/text");
-    for (std::string& name : link_names(r, group.get(), "/text")) {
+    for (std::string& name : r.link_names(group.get(), "/text")) {
         const std::string path = "/text/" + name;
         const Handle dataset = r.dataset(group.get(), name.c_str(), path);
         lists.push_back({std::move(name), r.strings(dataset.get(), path)});
@@ -383,16 +159,14 @@ State read_state(const fs::path& file) {
     skip_hdf5_exit_cleanup();
     const QuietErrors quiet;
     const Reader r(file.string());
-    const Handle h5 = open_file(r, file);
+    const Handle h5 = r.open_file(file, "a frana state file written by frana prepare or frana run");
     const Handle root = r.make(H5Gopen2(h5.get(), "/", H5P_DEFAULT), H5Gclose, "/");
     State state;
     state.header = read_header(r, root.get());
     state.cloud = read_particles(r, root.get(), state.header.material_names.size());
     state.solver = read_solver(r, root.get());
     state.text = read_text(r, root.get());
-    const htri_t has_hash = H5Aexists(root.get(), "content_hash");
-    if (has_hash < 0) r.fail_hdf5("/");
-    if (has_hash > 0) {
+    if (r.has_attribute(root.get(), "content_hash", "/")) {
         const std::string stored = r.string(root.get(), "/", "content_hash");
         const std::string actual =
             content_hash(state.header, state.cloud, state.solver, state.text);

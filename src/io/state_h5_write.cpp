@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/hdf5_support.hpp"
+#include "io/hdf5_writer.hpp"
 #include "io/state_h5_detail.hpp"
 
 namespace frana::io {
@@ -27,16 +28,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using h5::coefficients;
 using h5::file_access;
 using h5::H5Type;
 using h5::Handle;
-using h5::hdf5_reason;
 using h5::QuietErrors;
 using h5::skip_hdf5_exit_cleanup;
 using state_h5::bad_link_name;
 using state_h5::bad_material;
 using state_h5::bad_solver_array;
-using state_h5::coefficients;
 using state_h5::content_hash;
 using state_h5::format_name;
 
@@ -58,53 +58,10 @@ void sync_to_disk(const fs::path& file, const std::string& target) {
     ::close(fd);
 }
 
-/// Creates HDF5 objects in one file, turning every failure into InputError naming the object.
-class Writer {
+/// The shared writer, and the arrays of a state: chunked and compressed above chunk_rows rows.
+class Writer : public h5::Writer<InputError> {
 public:
-    explicit Writer(std::string file) : file_(std::move(file)) {}
-
-    [[noreturn]] void fail(const std::string& object) const {
-        throw InputError(fmt::format("{}: cannot write {} ({})", file_, object, hdf5_reason()));
-    }
-    void check(herr_t status, const std::string& object) const {
-        if (status < 0) fail(object);
-    }
-    [[nodiscard]] Handle make(hid_t id, Handle::Closer close, const std::string& object) const {
-        if (id < 0) fail(object);
-        return {id, close};
-    }
-
-    /// A fixed-length UTF-8 string type of `size` bytes (at least 1), NUL-padded.
-    [[nodiscard]] Handle string_type(std::size_t size, const std::string& object) const {
-        Handle type = make(H5Tcopy(H5T_C_S1), H5Tclose, object);
-        check(H5Tset_size(type.get(), std::max<std::size_t>(size, 1)), object);
-        check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), object);
-        check(H5Tset_cset(type.get(), H5T_CSET_UTF8), object);
-        return type;
-    }
-
-    void attribute(hid_t loc, const std::string& object, const char* name, hid_t file_type,
-                   hid_t memory_type, const void* value, hsize_t count = 1) const {
-        const std::string what = object + " attribute " + name;
-        Handle space =
-            make(count == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &count, nullptr),
-                 H5Sclose, what);
-        Handle attr = make(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                           H5Aclose, what);
-        check(H5Awrite(attr.get(), memory_type, value), what);
-        check(attr.close(), what);
-    }
-    void attribute(hid_t loc, const std::string& object, const char* name,
-                   const std::string& value) const {
-        const Handle type = string_type(value.size(), object + " attribute " + name);
-        std::string padded = value;
-        padded.resize(std::max<std::size_t>(value.size(), 1), '\0');
-        attribute(loc, object, name, type.get(), type.get(), padded.data());
-    }
-    template <typename T>
-    void attribute(hid_t loc, const std::string& object, const char* name, const T& value) const {
-        attribute(loc, object, name, H5Type<T>::file(), H5Type<T>::memory(), &value);
-    }
+    using h5::Writer<InputError>::Writer;
 
     /// Dataset `name` in `group` of rows x columns values (1-D if columns == 0).
     template <typename T>
@@ -132,33 +89,6 @@ public:
                   path);
         check(dataset.close(), path);
     }
-
-    void strings(hid_t loc, const std::string& path, const char* name,
-                 const std::vector<std::string>& values) const {
-        std::size_t size = 1;
-        for (const std::string& s : values) size = std::max(size, s.size());
-        std::string packed(size * values.size(), '\0');
-        for (std::size_t i = 0; i < values.size(); ++i)
-            std::copy(values[i].begin(), values[i].end(),
-                      packed.begin() + std::ptrdiff_t(i * size));
-        const hsize_t count = values.size();
-        const Handle type = string_type(size, path);
-        Handle space = make(H5Screate_simple(1, &count, nullptr), H5Sclose, path);
-        Handle dataset = make(
-            H5Dcreate2(loc, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-            H5Dclose, path);
-        if (count > 0)
-            check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()),
-                  path);
-        check(dataset.close(), path);
-    }
-
-    [[nodiscard]] Handle group(hid_t loc, const char* name, const std::string& path) const {
-        return make(H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, path);
-    }
-
-private:
-    std::string file_;
 };
 
 void write_header(const Writer& w, hid_t root, const StateHeader& h) {
