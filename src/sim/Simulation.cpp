@@ -251,10 +251,10 @@ RunSummary Simulation::run() {
     if (options_.restart) {
         resumed = read_checkpoint(checkpoint_file, spec_, options_.case_hash);
         cloud_ = std::move(resumed->cloud);
-        summary.resumed_from = resumed->progress.time;
-        summary.restarts = resumed->progress.restarts + 1;
-        summary.checkpoint_time = resumed->progress.time;
-        summary.warnings = resumed->progress.warnings;
+        summary.resumed_from = resumed->state.time;
+        summary.restarts = resumed->state.restarts + 1;
+        summary.checkpoint_time = resumed->state.time;
+        summary.warnings = resumed->state.warnings;
         if (resumed->frana_version != version_string)
             summary.warnings.push_back(
                 fmt::format("resumed from a checkpoint of frana {} (this is {}): the result may "
@@ -293,7 +293,7 @@ RunSummary Simulation::run() {
     std::optional<EnvelopeState> envelope_state;
     std::vector<io::PvdEntry> pvd_entries;
     if (resumed) {
-        const RunProgress& p = resumed->progress;
+        const RunState& p = resumed->state;
         t = p.time;
         step = p.step;
         dt = p.dt;
@@ -342,7 +342,7 @@ RunSummary Simulation::run() {
             t));
 
     const auto progress_state = [&] {
-        RunProgress p;
+        RunState p;
         p.time = t;
         p.step = step;
         p.dt = dt;

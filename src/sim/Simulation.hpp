@@ -30,6 +30,7 @@
 #include "model/CaseSpec.hpp"
 #include "model/ParticleCloud.hpp"
 #include "model/Wall.hpp"
+#include "sim/RunState.hpp"
 #include "solve/FractionalStep.hpp"
 
 namespace frana::sim {
@@ -45,14 +46,6 @@ struct RunOptions {
     /// Origin and CRS of a georeferenced ([gis]) case: written into every vtk/step_NNNNN.vtu as
     /// in OUT/initial.vtu, so that the steps can be placed back in the CRS.
     std::optional<io::Georeference> georeference;
-};
-
-struct RunTimings {
-    double tessellation = 0; ///< remeshing: Delaunay, alpha shape, boundary
-    double assembly = 0;
-    double solve = 0;
-    double output = 0; ///< VTK, probes, CSV
-    double other = 0;  ///< the rest of the wall time (add/remove, bookkeeping)
 };
 
 struct RunSummary {

@@ -63,7 +63,7 @@ private:
 };
 
 /// run.outflow: the volume per material (none recorded: zero), then the number of particles.
-std::vector<real> outflow_values(const RunProgress& p, index_t materials) {
+std::vector<real> outflow_values(const RunState& p, index_t materials) {
     std::vector<real> v(static_cast<std::size_t>(materials), 0.0);
     std::copy_n(p.outflow.begin(), std::min(p.outflow.size(), v.size()), v.begin());
     v.push_back(static_cast<real>(p.left_domain));
@@ -172,7 +172,7 @@ mesh::AdvectedDomainData read_advected(const Arrays& a, const std::string& file,
 
 void write_checkpoint(const fs::path& file, const model::CaseSpec& spec,
                       const std::string& case_hash, const model::ParticleCloud& cloud,
-                      const RunProgress& p, const ProbeState& probes, const EnvelopeState* envelope,
+                      const RunState& p, const ProbeState& probes, const EnvelopeState* envelope,
                       const mesh::AdvectedDomainData* advected) {
     io::StateHeader header;
     header.case_name = spec.info.name;
@@ -228,7 +228,7 @@ Checkpoint read_checkpoint(const fs::path& file, const model::CaseSpec& spec,
     const Arrays a(file, std::move(state.solver));
     Checkpoint c;
     c.frana_version = h.frana_version;
-    RunProgress& p = c.progress;
+    RunState& p = c.state;
     p.time = h.time;
     p.step = static_cast<index_t>(h.step);
     p.dt = h.dt;
@@ -239,7 +239,7 @@ Checkpoint read_checkpoint(const fs::path& file, const model::CaseSpec& spec,
     const auto& counters = a.get("run.counters", 4);
     p.node_steps = counters[0];
     p.nodes_max = static_cast<index_t>(counters[1]);
-    p.wall_seconds = counters[2];
+    p.wall_seconds = p.wall_earlier = counters[2];
     p.restarts = static_cast<index_t>(counters[3]);
     const auto& t = a.get("run.timings", 5);
     p.timings = {t[0], t[1], t[2], t[3], t[4]};

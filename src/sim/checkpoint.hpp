@@ -1,7 +1,8 @@
 #pragma once
 // OUT/checkpoint.h5: everything `frana run --restart` needs to continue a run as if it had not
 // stopped (docs/reliability.md). It is an io/state_h5 file (header + every particle array with
-// its raw flags) whose /solver group holds the driver's state and /text the run's warnings:
+// its raw flags) whose /solver group holds the driver's state (sim/RunState.hpp) and /text the
+// run's warnings:
 //
 //   /solver/run.next_output       1    time of the next VTK output, s
 //   /solver/run.next_checkpoint   1    time of the next periodic checkpoint, s (inf: none)
@@ -26,7 +27,9 @@
 //                                      node of the cloud its row there (-1: a node added since)
 //   /text/warnings                     the warnings so far (summary.json)
 //
-// The header's time, step and dt are the run's; case_hash ties the file to its case file.
+// The header's time, step and dt are the run's (RunState::time, step, dt); case_hash ties the
+// file to its case file. The fields of RunState that belong to one segment of the run (retries,
+// resumed_from, checkpoint_time, status, failure) are not stored.
 // The envelope arrays are there only when the case has basal nodes. Later state (material
 // state) goes in as more /solver arrays or groups: readers ignore what they do not know, and a
 // checkpoint without them (the envelope included) starts them afresh.
@@ -40,33 +43,15 @@
 #include "model/ParticleCloud.hpp"
 #include "sim/Envelope.hpp"
 #include "sim/Probes.hpp"
-#include "sim/Simulation.hpp"
+#include "sim/RunState.hpp"
 
 namespace frana::sim {
 
-/// The driver's state besides the particles and probes.
-struct RunProgress {
-    real time = 0;
-    index_t step = 0;
-    real dt = 0; ///< the controller's time step (before clipping to the end time)
-    real next_output = 0;
-    real next_checkpoint = 0;
-    real courant_h = 0;
-    real speed_limit = 0;
-    double node_steps = 0;
-    index_t nodes_max = 0;
-    double wall_seconds = 0; ///< of all the run's segments so far
-    index_t restarts = 0;    ///< segments before this one
-    RunTimings timings;
-    std::vector<real> volume_start;
-    std::vector<real> outflow; ///< per material, m3 (RunSummary::outflow)
-    index_t left_domain = 0;
-    std::vector<std::string> warnings;
-};
-
 struct Checkpoint {
     model::ParticleCloud cloud;
-    RunProgress progress;
+    /// The run's state as the checkpoint left it: wall_earlier is its wall_seconds, and the
+    /// fields it does not store are as a fresh RunState has them.
+    RunState state;
     ProbeState probes;
     std::optional<EnvelopeState> envelope; ///< absent in a checkpoint without basal nodes
     std::optional<mesh::AdvectedDomainData> advected; ///< absent unless advected_alpha > 0
@@ -78,7 +63,7 @@ struct Checkpoint {
 /// not. Throws InputError "FILE: cannot write ..." if it cannot be written.
 void write_checkpoint(const std::filesystem::path& file, const model::CaseSpec& spec,
                       const std::string& case_hash, const model::ParticleCloud& cloud,
-                      const RunProgress& progress, const ProbeState& probes,
+                      const RunState& state, const ProbeState& probes,
                       const EnvelopeState* envelope = nullptr,
                       const mesh::AdvectedDomainData* advected = nullptr);
 

@@ -93,20 +93,23 @@ protected:
             cloud_.add(n);
             cloud_.flags()[i] |= static_cast<frana::model::Flags>(i % 64 & 0b111001);
         }
-        progress_.time = 0.25;
-        progress_.step = 250;
-        progress_.dt = 1e-3;
-        progress_.next_output = 0.3;
-        progress_.next_checkpoint = std::numeric_limits<real>::infinity();
-        progress_.courant_h = 0.0047;
-        progress_.speed_limit = 12.5;
-        progress_.node_steps = 1.25e5;
-        progress_.nodes_max = 499;
-        progress_.wall_seconds = 12.0;
-        progress_.restarts = 1;
-        progress_.timings = {1, 2, 3, 4, 5};
-        progress_.volume_start = {1e-3, 2e-3};
-        progress_.warnings = {"step 3: Picard stopped", "second, with UTF-8: \u00e9"};
+        state_.time = 0.25;
+        state_.step = 250;
+        state_.dt = 1e-3;
+        state_.next_output = 0.3;
+        state_.next_checkpoint = std::numeric_limits<real>::infinity();
+        state_.courant_h = 0.0047;
+        state_.speed_limit = 12.5;
+        state_.node_steps = 1.25e5;
+        state_.nodes_max = 499;
+        state_.wall_seconds = 12.0;
+        state_.restarts = 1;
+        state_.timings = {1, 2, 3, 4, 5};
+        state_.volume_start = {1e-3, 2e-3};
+        state_.warnings = {"step 3: Picard stopped", "second, with UTF-8: \u00e9"};
+        state_.retries = 3; // of this segment: not stored
+        state_.resumed_from = state_.checkpoint_time = 0.125;
+        state_.status = "stopped";
         probes_.samples = 251;
         probes_.time = 0.25;
         const real nan = std::numeric_limits<real>::quiet_NaN();
@@ -114,7 +117,7 @@ protected:
         probes_.min = {nan, 0.04, 0.04, 0.04};
         probes_.max = {nan, 0.06, 0.06, 0.06};
         file_ = dir_ / "checkpoint.h5";
-        write_checkpoint(file_, spec_, "0123456789abcdef", cloud_, progress_, probes_);
+        write_checkpoint(file_, spec_, "0123456789abcdef", cloud_, state_, probes_);
     }
 
     std::string input_error_of(const fs::path& file, const std::string& hash = "0123456789abcdef") {
@@ -128,7 +131,7 @@ protected:
 
     frana::model::CaseSpec spec_;
     frana::model::ParticleCloud cloud_;
-    RunProgress progress_;
+    RunState state_;
     ProbeState probes_;
     fs::path file_;
 };
@@ -151,7 +154,7 @@ TEST_F(CheckpointTest, RoundTripsEveryFieldBitwise) {
     EXPECT_TRUE(same_bits<index_t>(c.cloud.boundary(), cloud_.boundary()));
     EXPECT_TRUE(same_bits<frana::model::Flags>(c.cloud.flags(), cloud_.flags()));
 
-    const RunProgress& p = c.progress;
+    const RunState& p = c.state;
     EXPECT_EQ(p.time, 0.25);
     EXPECT_EQ(p.step, 250);
     EXPECT_EQ(p.dt, 1e-3);
@@ -162,10 +165,16 @@ TEST_F(CheckpointTest, RoundTripsEveryFieldBitwise) {
     EXPECT_EQ(p.node_steps, 1.25e5);
     EXPECT_EQ(p.nodes_max, 499);
     EXPECT_EQ(p.wall_seconds, 12.0);
+    EXPECT_EQ(p.wall_earlier, 12.0); // the segments before the one that reads it
     EXPECT_EQ(p.restarts, 1);
     EXPECT_EQ(p.timings.other, 5);
-    EXPECT_EQ(p.volume_start, progress_.volume_start);
-    EXPECT_EQ(p.warnings, progress_.warnings);
+    EXPECT_EQ(p.volume_start, state_.volume_start);
+    EXPECT_EQ(p.warnings, state_.warnings);
+    // What belongs to one segment of the run is not stored.
+    EXPECT_EQ(p.retries, 0);
+    EXPECT_FALSE(p.resumed_from.has_value());
+    EXPECT_FALSE(p.checkpoint_time.has_value());
+    EXPECT_EQ(p.status, "completed");
     EXPECT_EQ(c.probes.samples, 251);
     EXPECT_TRUE(same_bits<real>(c.probes.row, probes_.row));
     EXPECT_TRUE(same_bits<real>(c.probes.min, probes_.min));
@@ -182,18 +191,18 @@ TEST_F(CheckpointTest, AdvectedDomainRoundTripsAndABadIndexIsRefused) {
     d.tets = {{0, 1, 2, 3}, {1, 2, 3, 4}};
     d.captured_of.assign(static_cast<std::size_t>(cloud_.size()), frana::invalid_index);
     for (index_t i = 0; i < 5; ++i) d.captured_of[static_cast<std::size_t>(2 * i)] = i;
-    write_checkpoint(file_, spec_, "0123456789abcdef", cloud_, progress_, probes_, nullptr, &d);
+    write_checkpoint(file_, spec_, "0123456789abcdef", cloud_, state_, probes_, nullptr, &d);
     const Checkpoint c = read_checkpoint(file_, spec_, "0123456789abcdef");
     ASSERT_TRUE(c.advected.has_value());
     EXPECT_TRUE(same_bits<Vec3>(c.advected->x, d.x));
     EXPECT_EQ(c.advected->tets, d.tets);
     EXPECT_EQ(c.advected->captured_of, d.captured_of);
     // Without the arrays (a run with the domain off) there is none.
-    write_checkpoint(file_, spec_, "0123456789abcdef", cloud_, progress_, probes_);
+    write_checkpoint(file_, spec_, "0123456789abcdef", cloud_, state_, probes_);
     EXPECT_FALSE(read_checkpoint(file_, spec_, "0123456789abcdef").advected.has_value());
     // A tet vertex beyond the captured positions: one line naming the array.
     d.tets[1][3] = 5;
-    write_checkpoint(file_, spec_, "0123456789abcdef", cloud_, progress_, probes_, nullptr, &d);
+    write_checkpoint(file_, spec_, "0123456789abcdef", cloud_, state_, probes_, nullptr, &d);
     const std::string msg = input_error_of(file_);
     EXPECT_NE(msg.find("/solver/mesh.advected_tets: holds 5"), std::string::npos) << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
@@ -204,7 +213,7 @@ TEST_F(CheckpointTest, RewriteKeepsTheOldFileUntilTheNewOneIsComplete) {
     // A write that fails (a material id with no name) leaves the old file as it was.
     frana::model::ParticleCloud bad = cloud_;
     bad.material()[1] = 7;
-    EXPECT_THROW(write_checkpoint(file_, spec_, "h", bad, progress_, probes_), std::exception);
+    EXPECT_THROW(write_checkpoint(file_, spec_, "h", bad, state_, probes_), std::exception);
     EXPECT_EQ(read(file_), before);
     for (const auto& e : fs::directory_iterator(dir_))
         EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
@@ -320,12 +329,12 @@ TEST_F(CheckpointEnvelopeTest, ResumedEnvelopeContinuesTheMaxima) {
 
     const fs::path file = dir_ / "checkpoint.h5";
     const EnvelopeState saved = unbroken.state();
-    RunProgress progress;
-    progress.dt = 1e-3;
-    progress.volume_start = {0, 0};
+    RunState state;
+    state.dt = 1e-3;
+    state.volume_start = {0, 0};
     ProbeState probes;
     probes.row = probes.min = probes.max = {0, 0, 0, 0};
-    write_checkpoint(file, spec, "h", layer.cloud, progress, probes, &saved);
+    write_checkpoint(file, spec, "h", layer.cloud, state, probes, &saved);
     set_top(1.25 * layer.h, 0.5);
     unbroken.update(0.2, layer.cloud, layer.mesh);
 
@@ -365,11 +374,11 @@ TEST_F(CheckpointEnvelopeTest, ResumedEnvelopeContinuesTheMaxima) {
     EXPECT_EQ(b.max_speed[static_cast<std::size_t>(inside)], 2.0);
 
     // Without an envelope: none read back. With one of the wrong size: refused on writing.
-    write_checkpoint(file, spec, "h", layer.cloud, progress, probes);
+    write_checkpoint(file, spec, "h", layer.cloud, state, probes);
     EXPECT_FALSE(read_checkpoint(file, spec, "h").envelope.has_value());
     EnvelopeState short_state = saved;
     short_state.max_flow_height.pop_back();
-    EXPECT_THROW(write_checkpoint(file, spec, "h", layer.cloud, progress, probes, &short_state),
+    EXPECT_THROW(write_checkpoint(file, spec, "h", layer.cloud, state, probes, &short_state),
                  std::invalid_argument);
 }
 
