@@ -30,6 +30,7 @@
 #include "sim/checkpoint.hpp"
 #include "sim/domain.hpp"
 #include "sim/growing_csv.hpp"
+#include "sim/step_table.hpp"
 #include "sim/wall_force.hpp"
 
 namespace frana::sim {
@@ -274,12 +275,8 @@ RunSummary Simulation::run() {
     ProbeSet probes(spec_);
     mesh::AddRemoveParams add_remove{h, spec_.numerics.r_min, spec_.numerics.r_max, {}};
 
-    std::string steps_header =
-        "step,time,dt,picard,picard_change,momentum_iterations,pressure_iterations,nodes,"
-        "isolated,added,removed,pushed_out,pushed_out_terrain,basal_active,basal_slipping,"
-        "basal_capped,advected_kept,volume_remeshed,volume_moved";
-    for (const auto& m : materials) steps_header += ",volume." + m.name;
-    steps_header += ",t_mesh,t_assembly,t_solve,t_output";
+    const StepTable step_table(materials);
+    const std::string steps_header = step_table.header();
 
     real t = 0, dt = spec_.time.dt;
     index_t step = 0;
@@ -595,17 +592,21 @@ RunSummary Simulation::run() {
             // Removal compacts the cloud: the envelope finds its basal nodes again.
             if (counts.removed > 0 || left > 0) envelope.reindex(cloud_);
 
-            std::string row =
-                fmt::format("{},{:.9g},{:.6g},{},{:.3g},{},{},{},{},{},{},{},{},{},{},{},{}", step,
-                            t, dt_step, r.picard_iterations, r.picard_change, r.momentum_iterations,
-                            r.pressure_iterations, active, isolated, counts.added, counts.removed,
-                            r.pushed_out_of_walls, r.pushed_out_of_surfaces, r.basal_nodes,
-                            r.slipping_nodes, r.capped_nodes, mesh->advected_kept);
-            row += fmt::format(",{:.9g},{:.9g}", volume_remeshed, volume_moved);
-            for (real v : volumes) row += fmt::format(",{:.9g}", v);
-            row += fmt::format(",{:.4g},{:.4g},{:.4g},{:.4g}", t_mesh, r.assembly_seconds,
-                               r.solve_seconds, t_output);
-            steps_csv.write_line(row);
+            StepRecord record_of_step{step,
+                                      t,
+                                      dt_step,
+                                      r,
+                                      active,
+                                      isolated,
+                                      counts.added,
+                                      counts.removed,
+                                      mesh->advected_kept,
+                                      volume_remeshed,
+                                      volume_moved,
+                                      volumes,
+                                      t_mesh,
+                                      t_output};
+            steps_csv.write_line(step_table.row(record_of_step));
             summary.wall_seconds = wall_before + wall.seconds();
 
             // The checkpoint holds the state the next step starts from.

@@ -1,0 +1,65 @@
+#pragma once
+// OUT/steps.csv: one row per step, its columns in one table (name and how the value of a step
+// is written), from which both the header and every row are made.
+//
+//   step, time, dt                  the step, the time it reached, the dt it took
+//   picard, picard_change           Picard iterations and the change of the last one
+//   momentum_iterations, pressure_iterations   linear iterations of the step
+//   nodes, isolated                 tessellated nodes; isolated nodes after the move
+//   added, removed                  particles added and removed after the step
+//   pushed_out, pushed_out_terrain  particles put back onto a wall, above a sliding surface
+//   basal_active, basal_slipping, basal_capped   basal unknowns, of which slipping, capped
+//   advected_kept                   tets kept by the advected domain
+//   volume_remeshed, volume_moved   kept mesh volume before and after the move, m3
+//   volume.<material>               kept mesh volume of each material after the move, m3
+//   t_mesh, t_assembly, t_solve, t_output   seconds of the step's stages
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+#include "model/Material.hpp"
+#include "solve/FractionalStep.hpp"
+
+namespace frana::sim {
+
+/// What steps.csv says of a step.
+struct StepRecord {
+    index_t step = 0;
+    real time = 0;
+    real dt = 0; ///< the step's (clipped to the end time, halved on retries)
+    solve::StepReport report;
+    index_t nodes = 0;
+    index_t isolated = 0;
+    index_t added = 0;
+    index_t removed = 0;
+    index_t advected_kept = 0;
+    real volume_remeshed = 0;
+    real volume_moved = 0;
+    std::vector<real> volumes; ///< per material
+    double t_mesh = 0;
+    double t_output = 0;
+};
+
+class StepTable {
+public:
+    /// The columns for the case's materials (one volume column each).
+    explicit StepTable(const model::MaterialTable& materials);
+
+    /// "step,time,dt,...": the names of the columns.
+    [[nodiscard]] std::string header() const;
+    /// The values of `record`, in the order of header(). `record.volumes` has one value per
+    /// material of the table.
+    [[nodiscard]] std::string row(const StepRecord& record) const;
+
+    struct Column {
+        std::string name;
+        std::function<std::string(const StepRecord&)> format;
+    };
+    [[nodiscard]] const std::vector<Column>& columns() const { return columns_; }
+
+private:
+    std::vector<Column> columns_;
+};
+
+} // namespace frana::sim

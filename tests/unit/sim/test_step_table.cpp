@@ -1,0 +1,97 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "model/Material.hpp"
+#include "sim/step_table.hpp"
+
+namespace {
+
+using frana::real;
+using frana::sim::StepRecord;
+using frana::sim::StepTable;
+
+frana::model::MaterialTable materials(std::initializer_list<const char*> names) {
+    frana::model::MaterialTable t;
+    for (const char* name : names) {
+        frana::model::Material m;
+        m.name = name;
+        t.add(m);
+    }
+    return t;
+}
+
+StepRecord example() {
+    StepRecord r;
+    r.step = 1234;
+    r.time = 0.123456789012;
+    r.dt = 1.0 / 3000;
+    r.report.picard_iterations = 7;
+    r.report.picard_change = 1.23456e-5;
+    r.report.momentum_iterations = 41;
+    r.report.pressure_iterations = 13;
+    r.report.pushed_out_of_walls = 5;
+    r.report.pushed_out_of_surfaces = 6;
+    r.report.basal_nodes = 700;
+    r.report.slipping_nodes = 650;
+    r.report.capped_nodes = 2;
+    r.report.assembly_seconds = 0.0123456;
+    r.report.solve_seconds = 1.5e-7;
+    r.nodes = 98765;
+    r.isolated = 3;
+    r.added = 11;
+    r.removed = 12;
+    r.advected_kept = 4;
+    r.volume_remeshed = 1.0 / 7;
+    r.volume_moved = 2.0 / 7;
+    r.volumes = {1e-3 / 3, std::numeric_limits<real>::quiet_NaN()};
+    r.t_mesh = 12345.678;
+    r.t_output = 0;
+    return r;
+}
+
+// The columns, their order and names as steps.csv has always had them.
+TEST(StepTable, HeaderIsTheColumnsOfStepsCsv) {
+    EXPECT_EQ(StepTable(materials({"water", "mud"})).header(),
+              "step,time,dt,picard,picard_change,momentum_iterations,pressure_iterations,nodes,"
+              "isolated,added,removed,pushed_out,pushed_out_terrain,basal_active,basal_slipping,"
+              "basal_capped,advected_kept,volume_remeshed,volume_moved,volume.water,volume.mud,"
+              "t_mesh,t_assembly,t_solve,t_output");
+}
+
+// A row is what the one format string of the steps.csv row made of the same values.
+TEST(StepTable, RowHasTheNumberFormatsOfStepsCsv) {
+    const StepRecord r = example();
+    std::string expected = fmt::format(
+        "{},{:.9g},{:.6g},{},{:.3g},{},{},{},{},{},{},{},{},{},{},{},{}", r.step, r.time, r.dt,
+        r.report.picard_iterations, r.report.picard_change, r.report.momentum_iterations,
+        r.report.pressure_iterations, r.nodes, r.isolated, r.added, r.removed,
+        r.report.pushed_out_of_walls, r.report.pushed_out_of_surfaces, r.report.basal_nodes,
+        r.report.slipping_nodes, r.report.capped_nodes, r.advected_kept);
+    expected += fmt::format(",{:.9g},{:.9g}", r.volume_remeshed, r.volume_moved);
+    for (real v : r.volumes) expected += fmt::format(",{:.9g}", v);
+    expected += fmt::format(",{:.4g},{:.4g},{:.4g},{:.4g}", r.t_mesh, r.report.assembly_seconds,
+                            r.report.solve_seconds, r.t_output);
+    EXPECT_EQ(StepTable(materials({"water", "mud"})).row(r), expected);
+}
+
+// Header and row come from the same columns: as many fields in each, for any materials.
+TEST(StepTable, RowHasAFieldPerHeaderColumn) {
+    for (const auto& m : {materials({}), materials({"a"}), materials({"a", "b", "c"})}) {
+        StepRecord r = example();
+        r.volumes.assign(static_cast<std::size_t>(m.size()), 0.5);
+        const StepTable table(m);
+        const std::string header = table.header(), row = table.row(r);
+        EXPECT_EQ(std::count(header.begin(), header.end(), ','),
+                  std::count(row.begin(), row.end(), ','))
+            << header << "\n"
+            << row;
+        EXPECT_EQ(table.columns().size(), 23 + static_cast<std::size_t>(m.size()));
+    }
+}
+
+} // namespace
