@@ -20,17 +20,29 @@
 // renamed; a stop request (core/stop_signal.hpp) ends the run after the current step with a
 // checkpoint; a run with RunOptions::restart continues from OUT/checkpoint.h5 and, with
 // remesh_beta = 0 and one thread, reproduces an unbroken run bitwise.
+//
+// The pieces: the run's state (sim/RunState.hpp, what a checkpoint carries), the outputs
+// (sim/recorder.hpp, steps.csv's columns in sim/step_table.hpp), the divergence watch
+// (sim/divergence.hpp), the volume relaxation (sim/volume_relaxation.hpp), the progress line
+// (sim/progress_line.hpp) and the summary (sim/run_summary.hpp).
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/Stopwatch.hpp"
 #include "io/vtk_output.hpp"
 #include "mesh/Mesher.hpp"
+#include "mesh/add_remove.hpp"
 #include "model/CaseSpec.hpp"
 #include "model/ParticleCloud.hpp"
 #include "model/Wall.hpp"
 #include "sim/RunState.hpp"
+#include "sim/checkpoint.hpp"
+#include "sim/progress_line.hpp"
+#include "sim/recorder.hpp"
+#include "sim/run_summary.hpp"
+#include "sim/step_table.hpp"
 #include "solve/FractionalStep.hpp"
 
 namespace frana::sim {
@@ -46,32 +58,6 @@ struct RunOptions {
     /// Origin and CRS of a georeferenced ([gis]) case: written into every vtk/step_NNNNN.vtu as
     /// in OUT/initial.vtu, so that the steps can be placed back in the CRS.
     std::optional<io::Georeference> georeference;
-};
-
-struct RunSummary {
-    std::string status = "completed"; ///< "completed", "stopped" or "diverged"
-    real end_time = 0;                ///< time reached
-    index_t steps = 0;
-    index_t nodes_max = 0; ///< most active nodes in a step
-    double node_steps = 0; ///< sum over steps of the active nodes
-    double wall_seconds = 0;
-    RunTimings timings;
-    std::vector<real> volume_start; ///< kept mesh volume per material, m3
-    std::vector<real> volume_end;
-    /// Nodal volume per material of the particles that left the case's domain, m3, and their
-    /// number (CaseSpec::domain; zero without one).
-    std::vector<real> outflow;
-    index_t left_domain = 0;
-    std::vector<std::string> warnings;
-    std::string failure;              ///< what went wrong when status is "diverged"
-    std::optional<real> resumed_from; ///< time of the checkpoint this run continued from
-    index_t restarts = 0;             ///< times the run was resumed
-    index_t retries = 0; ///< steps taken again at half the dt (since this process started)
-    std::optional<real> checkpoint_time; ///< time of the last checkpoint written or kept
-
-    [[nodiscard]] double us_per_node_step() const {
-        return node_steps > 0 ? 1e6 * wall_seconds / node_steps : 0;
-    }
 };
 
 /// The scheme's parameters from the case: time step, gravity, Picard, regularisation, solver.
@@ -93,18 +79,52 @@ public:
     /// outputs and a checkpoint; the summary's status is then "stopped".
     /// With RunOptions::restart, continues from out/checkpoint.h5 (InputError if it is missing,
     /// corrupt or of another case). An output that cannot be written throws OutputFailure
-    /// naming the file and the checkpoint kept.
+    /// naming the file and the checkpoint kept. A Simulation runs once.
     RunSummary run();
 
     [[nodiscard]] const model::ParticleCloud& cloud() const { return cloud_; }
     [[nodiscard]] const model::CaseSpec& spec() const { return spec_; }
 
 private:
+    // The parts of run(), in order.
+    void start();
+    [[nodiscard]] Checkpoint resume();
+    [[nodiscard]] RunState fresh_state() const;
+    bool step();
+    RunSummary finish();
+
+    // The parts of a step.
+    [[nodiscard]] real choose_time_step();
+    bool remesh_for_step();
+    std::optional<solve::StepReport> take_step(real* dt_step);
+    void count_step(StepRecord& record);
+    bool check_step(const solve::StepReport& report);
+    double record_outputs(bool last);
+    void add_and_remove(StepRecord& record);
+
+    void record();
+    void output();
+    void checkpoint();
+    void diverge(index_t at_step, real at_time, const std::string& what);
+    void show_progress(bool final);
+    [[nodiscard]] std::filesystem::path checkpoint_file() const;
+
     model::CaseSpec spec_;
     model::ParticleCloud cloud_;
     model::Solids solids_;
     mesh::Mesher mesher_;
     RunOptions options_;
+    real end_ = 0; ///< the end time of the run
+    mesh::AddRemoveParams add_remove_;
+    ProgressLine progress_;
+
+    // The run's state and what run() makes.
+    RunState state_;
+    Stopwatch wall_;                              ///< this segment's wall time
+    std::optional<solve::FractionalStep> scheme_; ///< made by take_step()
+    std::optional<Recorder> recorder_;
+    const mesh::TetMesh* mesh_ = nullptr; ///< the mesh of the current step
+    bool remesh_ = false; ///< the next step remeshes: particles were added, removed or left
 };
 
 } // namespace frana::sim
