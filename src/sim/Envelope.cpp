@@ -178,65 +178,73 @@ Envelope::Envelope(const model::ParticleCloud& cloud, const model::MaterialTable
     d.arrival_time.assign(nk, nan);
     d.wetted.assign(n, 0);
 
-    if (options.grid != nullptr && n > 0) {
-        const model::HeightField& f = *options.grid;
-        io::EnvelopeGrid g{f.nx(), f.ny(), f.x0(), f.y0(), f.spacing(), {}};
-        bool on_grid = true;
-        for (std::size_t b = 0; b < n && on_grid; ++b) {
-            const real s = (d.position[b].x() - g.x0) / g.spacing;
-            const real t = (d.position[b].y() - g.y0) / g.spacing;
-            const auto i = static_cast<std::int64_t>(std::llround(s));
-            const auto j = static_cast<std::int64_t>(std::llround(t));
-            on_grid = std::abs(s - static_cast<real>(i)) <= grid_tolerance &&
-                      std::abs(t - static_cast<real>(j)) <= grid_tolerance && i >= 0 && i < g.nx &&
-                      j >= 0 && j < g.ny;
-            g.ij.push_back({i, j});
-        }
-        if (on_grid)
-            d.grid = std::move(g);
-        else
-            log::warn("envelope: basal node {} at ({:.6g}, {:.6g}) is not on a node of the "
-                      "{} x {} grid; envelope.h5 has no /grid",
-                      g.ij.size() - 1, d.position[g.ij.size() - 1].x(),
-                      d.position[g.ij.size() - 1].y(), g.nx, g.ny);
-    }
+    if (options.grid != nullptr && n > 0) place_on_grid(*options.grid);
+    bin_rows();
+}
 
-    // The rows in cells of about h over their plan extent (larger if that would make many
-    // more cells than rows: a sparse surface over a wide area).
-    if (n > 0) {
-        real x0 = inf, y0 = inf, x1 = -inf, y1 = -inf;
-        for (const Vec3& p : d.position) {
-            x0 = std::min(x0, p.x());
-            x1 = std::max(x1, p.x());
-            y0 = std::min(y0, p.y());
-            y1 = std::max(y1, p.y());
-        }
-        real cell = h;
-        const real max_cells = 4.0 * static_cast<real>(n) + 4096;
-        const auto cells_of = [&](real c) {
-            return (std::floor((x1 - x0) / c) + 1) * (std::floor((y1 - y0) / c) + 1);
-        };
-        while (cells_of(cell) > max_cells) cell *= 1.5;
-        grid_x0_ = x0;
-        grid_y0_ = y0;
-        grid_cell_ = cell;
-        grid_nx_ = static_cast<index_t>(std::floor((x1 - x0) / cell)) + 1;
-        grid_ny_ = static_cast<index_t>(std::floor((y1 - y0) / cell)) + 1;
-        const auto cells = static_cast<std::size_t>(grid_nx_) * static_cast<std::size_t>(grid_ny_);
-        std::vector<index_t> cell_of_row(n);
-        cell_start_.assign(cells + 1, 0);
-        for (std::size_t b = 0; b < n; ++b) {
-            cell_of_row[b] = cell_of(d.position[b].x(), x0, cell, grid_nx_) +
-                             grid_nx_ * cell_of(d.position[b].y(), y0, cell, grid_ny_);
-            ++cell_start_[static_cast<std::size_t>(cell_of_row[b]) + 1];
-        }
-        for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-        cell_rows_.resize(n);
-        std::vector<index_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-        for (std::size_t b = 0; b < n; ++b)
-            cell_rows_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of_row[b])]++)] =
-                static_cast<index_t>(b);
+void Envelope::place_on_grid(const model::HeightField& f) {
+    io::EnvelopeData& d = data_;
+    const auto n = static_cast<std::size_t>(rows());
+    io::EnvelopeGrid g{f.nx(), f.ny(), f.x0(), f.y0(), f.spacing(), {}};
+    bool on_grid = true;
+    for (std::size_t b = 0; b < n && on_grid; ++b) {
+        const real s = (d.position[b].x() - g.x0) / g.spacing;
+        const real t = (d.position[b].y() - g.y0) / g.spacing;
+        const auto i = static_cast<std::int64_t>(std::llround(s));
+        const auto j = static_cast<std::int64_t>(std::llround(t));
+        on_grid = std::abs(s - static_cast<real>(i)) <= grid_tolerance &&
+                  std::abs(t - static_cast<real>(j)) <= grid_tolerance && i >= 0 && i < g.nx &&
+                  j >= 0 && j < g.ny;
+        g.ij.push_back({i, j});
     }
+    if (on_grid)
+        d.grid = std::move(g);
+    else
+        log::warn("envelope: basal node {} at ({:.6g}, {:.6g}) is not on a node of the "
+                  "{} x {} grid; envelope.h5 has no /grid",
+                  g.ij.size() - 1, d.position[g.ij.size() - 1].x(), d.position[g.ij.size() - 1].y(),
+                  g.nx, g.ny);
+}
+
+// The rows in cells of about h over their plan extent (larger if that would make many
+// more cells than rows: a sparse surface over a wide area).
+void Envelope::bin_rows() {
+    const io::EnvelopeData& d = data_;
+    const auto n = static_cast<std::size_t>(rows());
+    if (n == 0) return;
+    const real h = d.spacing;
+    real x0 = inf, y0 = inf, x1 = -inf, y1 = -inf;
+    for (const Vec3& p : d.position) {
+        x0 = std::min(x0, p.x());
+        x1 = std::max(x1, p.x());
+        y0 = std::min(y0, p.y());
+        y1 = std::max(y1, p.y());
+    }
+    real cell = h;
+    const real max_cells = 4.0 * static_cast<real>(n) + 4096;
+    const auto cells_of = [&](real c) {
+        return (std::floor((x1 - x0) / c) + 1) * (std::floor((y1 - y0) / c) + 1);
+    };
+    while (cells_of(cell) > max_cells) cell *= 1.5;
+    grid_x0_ = x0;
+    grid_y0_ = y0;
+    grid_cell_ = cell;
+    grid_nx_ = static_cast<index_t>(std::floor((x1 - x0) / cell)) + 1;
+    grid_ny_ = static_cast<index_t>(std::floor((y1 - y0) / cell)) + 1;
+    const auto cells = static_cast<std::size_t>(grid_nx_) * static_cast<std::size_t>(grid_ny_);
+    std::vector<index_t> cell_of_row(n);
+    cell_start_.assign(cells + 1, 0);
+    for (std::size_t b = 0; b < n; ++b) {
+        cell_of_row[b] = cell_of(d.position[b].x(), x0, cell, grid_nx_) +
+                         grid_nx_ * cell_of(d.position[b].y(), y0, cell, grid_ny_);
+        ++cell_start_[static_cast<std::size_t>(cell_of_row[b]) + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+    cell_rows_.resize(n);
+    std::vector<index_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t b = 0; b < n; ++b)
+        cell_rows_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of_row[b])]++)] =
+            static_cast<index_t>(b);
 }
 
 void Envelope::find_pieces(const model::ParticleCloud& cloud, const mesh::TetMesh& mesh) {
@@ -307,9 +315,15 @@ void Envelope::find_pieces(const model::ParticleCloud& cloud, const mesh::TetMes
             }
         });
 
-    // By row, and within a row in tet order: the sums below then do not depend on how the
-    // tets were shared among the threads.
-    const auto n = static_cast<std::size_t>(rows.size());
+    std::vector<std::vector<Piece>> lists;
+    for (auto& list : found) lists.push_back(std::move(list));
+    group_by_row(lists);
+}
+
+// By row, and within a row in tet order: the sums over a row's pieces then do not depend on how
+// the tets were shared among the threads.
+void Envelope::group_by_row(const std::vector<std::vector<Piece>>& found) {
+    const auto n = static_cast<std::size_t>(rows());
     piece_start_.assign(n + 1, 0);
     std::size_t total = 0;
     for (const auto& list : found) {

@@ -147,6 +147,13 @@ private:
     std::vector<index_t> piece_start_; ///< CSR offsets by row, rows() + 1
     std::vector<Piece> pieces_;        ///< by row, in tet order within a row
 
+    /// The rows' nodes (i, j) on the [gis] grid (data_.grid), if every row is on a node of it.
+    void place_on_grid(const model::HeightField& grid);
+    /// The rows in the cells of the lookup grid (grid_*, cell_start_, cell_rows_).
+    void bin_rows();
+    /// pieces_ and piece_start_ from the pieces found by each thread.
+    void group_by_row(const std::vector<std::vector<Piece>>& found);
+
     EnvelopeTimings timings_;
 };
 
