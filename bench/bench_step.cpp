@@ -1,4 +1,4 @@
-// Whole PFEM steps of a 3D dam break with ~100k nodes (DESIGN.md section 9): microseconds per
+// Whole PFEM steps of a 3D dam break with ~100k nodes (docs/design.md section 9): microseconds per
 // node-step, split into tessellation (remesh: Delaunay, alpha shape, boundary), assembly,
 // linear solves and the rest (add/remove particles, bookkeeping), at 1 and 2 threads.
 // Usage: frana_bench_step [steps = 20] [spacing = 0.01] [threads = 1,2] [pressure tolerance, 0:

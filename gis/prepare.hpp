@@ -1,5 +1,5 @@
 #pragma once
-// The GIS pipeline (DESIGN.md section 6): from the [gis] section of a case to georeferenced node
+// The GIS pipeline (docs/design.md section 6): from the [gis] section of a case to georeferenced node
 // sets. The DEM and the body rasters are resampled to the node grid, releases and reservoirs are
 // filled with particles, walls become wall nodes and the sliding surface becomes basal nodes;
 // every position is local, relative to the origin (node (0, 0) of the grid at elevation 0).

@@ -28,7 +28,7 @@ struct RunCommandOptions {
 
 /// `frana run CASE.toml -o OUT [--resolution NAME] [--end-time T] [--restart]`: prepares the case
 /// and runs it (or continues it from OUT/checkpoint.h5), writing results.pvd, vtk/, probes.csv,
-/// steps.csv, checkpoint.h5 and summary.json (DESIGN.md section 7) to OUT. Returns
+/// steps.csv, checkpoint.h5 and summary.json (docs/design.md section 7) to OUT. Returns
 /// exit_code::stopped after a SIGINT/SIGTERM stop, with a line on stderr saying how to resume.
 int run(const std::filesystem::path& case_file, const std::filesystem::path& out,
         const CommonOptions& options, const RunCommandOptions& run_options);

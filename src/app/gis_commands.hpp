@@ -1,5 +1,5 @@
 #pragma once
-// `frana info | prepare | run` on a case with a [gis] section (DESIGN.md section 6).
+// `frana info | prepare | run` on a case with a [gis] section (docs/design.md section 6).
 #include <filesystem>
 
 #include "app/commands.hpp"

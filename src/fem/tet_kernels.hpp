@@ -63,13 +63,13 @@ struct TetGeometry {
 }
 
 /// Lumped (row-sum) mass of each of the four nodes: m_a = sum_b integral rho N_a N_b = rho |V| / 4
-/// (DESIGN.md section 4; the M of seed eqs. 4.50-4.52; rho is the element density).
+/// (docs/design.md section 4; the M of seed eqs. 4.50-4.52; rho is the element density).
 [[nodiscard]] inline real lumped_mass(const TetGeometry& g, real rho) {
     return 0.25 * rho * measure(g);
 }
 
 /// Body force on each of the four nodes for a constant acceleration g: b_a = integral rho g N_a
-/// = rho g |V| / 4 (consistent and lumped coincide for constant rho g; DESIGN.md section 4,
+/// = rho g |V| / 4 (consistent and lumped coincide for constant rho g; docs/design.md section 4,
 /// the B of seed eqs. 4.50-4.52).
 [[nodiscard]] inline Vec3 body_force(const TetGeometry& g, real rho, const Vec3& gravity) {
     return (0.25 * rho * measure(g)) * gravity;
@@ -92,19 +92,19 @@ namespace detail {
 }
 
 /// Element strain rate d = sym(grad u) = (H + H^T) / 2 from the four nodal velocities
-/// (DESIGN.md section 4).
+/// (docs/design.md section 4).
 [[nodiscard]] inline Mat3 strain_rate(const TetGeometry& g, const ElementVector& u) {
     const Mat3 h = velocity_gradient(g, u);
     return 0.5 * (h + h.transpose());
 }
 
-/// Shear-rate measure of the Bingham (Papanastasiou) law, gamma = sqrt(2 d:d) (DESIGN.md
+/// Shear-rate measure of the Bingham (Papanastasiou) law, gamma = sqrt(2 d:d) (docs/design.md
 /// section 4). For simple shear u = (gamma y, 0, 0) it returns gamma.
 [[nodiscard]] inline real shear_rate(const Mat3& d) {
     return std::sqrt(2.0 * d.squaredNorm());
 }
 
-/// Symmetric viscous stiffness (DESIGN.md section 4, the K of seed eqs. 4.50-4.52):
+/// Symmetric viscous stiffness (docs/design.md section 4, the K of seed eqs. 4.50-4.52):
 ///   a(u, w) = integral sigma_D(u) : grad w,  sigma_D = 2 mu sym(grad u), mu constant on the tet,
 ///   K_{(a,i),(b,j)} = mu |V| (delta_ij grad N_a . grad N_b + dN_a/dx_j dN_b/dx_i).
 /// Symmetric positive semidefinite; its kernel is exactly the rigid motions (translations and
@@ -126,7 +126,7 @@ namespace detail {
 /// The three diagonal 4x4 blocks of viscous_stiffness (component i with itself):
 ///   K^i_ab = mu |V| (grad N_a . grad N_b + dN_a/dx_i dN_b/dx_i),  i = 0, 1, 2,
 /// i.e. integral 2 mu sym(grad(u_i e_i)) : grad(w_i e_i). These are the matrices of the three
-/// scalar systems when the i != j coupling is lagged in the Picard iteration (DESIGN.md
+/// scalar systems when the i != j coupling is lagged in the Picard iteration (docs/design.md
 /// section 4, seed eqs. 4.50-4.52). Each is symmetric positive semidefinite (constants in the
 /// kernel).
 [[nodiscard]] inline std::array<Mat4, 3> viscous_diagonal_blocks(const TetGeometry& g, real mu) {
@@ -143,7 +143,7 @@ namespace detail {
 ///             = mu |V| sum_{j != i} dN_a/dx_j du_j/dx_i,
 /// so that viscous_diagonal_blocks(g, mu)[i] * u_i + viscous_coupling_force(g, mu, u) equals
 /// viscous_stiffness(g, mu) * u exactly (the lagged coupling of the Picard iteration, moved to
-/// the right-hand side; DESIGN.md section 4).
+/// the right-hand side; docs/design.md section 4).
 [[nodiscard]] inline ElementVector viscous_coupling_force(const TetGeometry& g, real mu,
                                                           const ElementVector& u) {
     Mat3 h = velocity_gradient(g, u);
@@ -154,7 +154,7 @@ namespace detail {
 }
 
 /// Matrix-free viscous force K u: f_a = integral sigma_D(u) grad N_a = |V| (2 mu d) grad N_a
-/// (DESIGN.md section 4). Equal to viscous_stiffness(g, mu) * u.
+/// (docs/design.md section 4). Equal to viscous_stiffness(g, mu) * u.
 [[nodiscard]] inline ElementVector viscous_force(const TetGeometry& g, real mu,
                                                  const ElementVector& u) {
     const Mat3 sigma = (2.0 * mu) * strain_rate(g, u);
@@ -163,7 +163,7 @@ namespace detail {
     return f;
 }
 
-/// P1 divergence (DESIGN.md section 4, the D of seed eqs. 4.50-4.52):
+/// P1 divergence (docs/design.md section 4, the D of seed eqs. 4.50-4.52):
 ///   D_{a,(b,j)} = integral N_a dN_b/dx_j = |V|/4 dN_b/dx_j,  so (D u)_a = integral N_a div u.
 /// All four rows are equal. Its transpose is (D^T p)_{(b,j)} = integral p dN_b/dx_j, i.e.
 /// integral p div w, which by parts is MINUS integral w . grad p plus a boundary term: with this
@@ -190,7 +190,7 @@ namespace detail {
     return f;
 }
 
-/// P1 Laplacian (DESIGN.md section 4, the L of seed eqs. 4.50-4.52):
+/// P1 Laplacian (docs/design.md section 4, the L of seed eqs. 4.50-4.52):
 ///   L_ab = integral grad N_a . grad N_b = |V| grad N_a . grad N_b.
 /// Symmetric positive semidefinite; each row sums to zero (constants are in the kernel).
 /// Divide by the element density where the pressure equation needs integral (1/rho) grad.grad.

@@ -1,5 +1,5 @@
 #pragma once
-// The case file (DESIGN.md section 5): a strict reader of its TOML into a validated CaseSpec.
+// The case file (docs/design.md section 5): a strict reader of its TOML into a validated CaseSpec.
 // Unknown keys, wrong types, non-finite numbers and out-of-range values are errors; a key left
 // out keeps the default declared in model/CaseSpec.hpp. Every error is one InputError line
 // "FILE: KEY: problem (expected ...)", with keys written as paths: `numerics.spacing`,

@@ -1,5 +1,5 @@
 #pragma once
-// VTK XML output of a run (DESIGN.md section 7): one .vtu per output step holding the nodes and
+// VTK XML output of a run (docs/design.md section 7): one .vtu per output step holding the nodes and
 // the kept tetrahedra, and a .pvd time series that ParaView opens as one animated dataset.
 // VTK itself stays in vtk_output.cpp.
 #include <array>
@@ -35,7 +35,7 @@ namespace frana::io {
 void write_vtu(const std::filesystem::path& file, const model::ParticleCloud& cloud,
                const mesh::TetMesh& mesh, double time);
 
-/// Where the local coordinates of a georeferenced case are (DESIGN.md section 6).
+/// Where the local coordinates of a georeferenced case are (docs/design.md section 6).
 struct Georeference {
     std::array<double, 3> origin{0, 0, 0}; ///< local (0, 0, 0) in the CRS
     std::string crs_wkt;

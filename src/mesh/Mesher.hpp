@@ -1,5 +1,5 @@
 #pragma once
-// The remeshing stage of a PFEM step (DESIGN.md section 3, steps 1-2): tessellate the nodes
+// The remeshing stage of a PFEM step (docs/design.md section 3, steps 1-2): tessellate the nodes
 // inside the tessellation box, apply the alpha shape, find the boundary and set every node's
 // state. Holds its buffers from step to step.
 #include <span>

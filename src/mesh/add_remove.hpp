@@ -56,7 +56,7 @@ struct MissingVolume {
                                                         std::span<const real> volumes,
                                                         std::span<const real> reference);
 
-/// The volume control (docs/solver-notes.md, "Volume control"): per material id, how many
+/// The volume control (docs/solver.md, "Volume control"): per material id, how many
 /// nodes the refinement may add in tets on the free surface for the material's mesh volume
 /// `volumes` (its flying nodes counted at its mean volume per active node) to return to
 /// `reference`: the whole number of nodes' volumes missing, zero where none is.

@@ -1,6 +1,6 @@
 #pragma once
 // Everything a case file declares, validated, in SI units (angles in degrees). Built by
-// io/case_toml from a TOML file (DESIGN.md section 5); consumed by the seeding, the mesher and,
+// io/case_toml from a TOML file (docs/design.md section 5); consumed by the seeding, the mesher and,
 // later, the solver. Defaults live here, beside the fields that use them.
 #include <cstdint>
 #include <filesystem>
@@ -58,7 +58,7 @@ struct NumericsSpec {
     bool extrapolate = true;
     std::string scheme = "fractional_step";
     /// c of the incremental scheme's pressure stabilisation tau = (c rho/dt + ...)^-1
-    /// (FractionalStepParams::stabilisation); 0 = none. docs/solver-notes.md has the
+    /// (FractionalStepParams::stabilisation); 0 = none. docs/solver.md has the
     /// measurements behind the default.
     real stabilisation = 10.0;
     std::string solver = "auto";
@@ -67,7 +67,7 @@ struct NumericsSpec {
     real r_min = 0.4;            ///< remove a node closer than r_min h to another node
     real r_max = 2.0;            ///< add a node in kept tets with an edge longer than r_max h
     /// Refine tets on the free surface where a material's mesh volume falls short of its
-    /// volume at t = 0 (docs/solver-notes.md, "Volume control"). Off by default until its
+    /// volume at t = 0 (docs/solver.md, "Volume control"). Off by default until its
     /// effect on the Lobovsky surge is understood.
     bool volume_control = false;
     /// Keep a tet that fails the alpha test while its circumradius is below advected_alpha h
@@ -76,10 +76,10 @@ struct NumericsSpec {
     real advected_alpha = 0;
     /// Restore each material's missing kept volume (against t = 0, its flying nodes counted)
     /// over this many steps, by a uniform volume rate in its continuity equation
-    /// (solve::StepInputs::dilatation, solve/volume_source.hpp; docs/solver-notes.md, "Volume relaxation"); 0 = off.
+    /// (solve::StepInputs::dilatation, solve/volume_source.hpp; docs/solver.md, "Volume relaxation"); 0 = off.
     real volume_relaxation = 0;
     /// The pressure a node brings to the free surface goes to zero over this many steps: each
-    /// step takes 1/surface_release of what is left (FractionalStep; docs/solver-notes.md,
+    /// step takes 1/surface_release of what is left (FractionalStep; docs/solver.md,
     /// "The pressure solve's stopping test"); 1 = at once.
     real surface_release = 2;
     real tessellation_margin = 3; ///< fixed nodes farther than this many h from the moving

@@ -1,5 +1,5 @@
 #pragma once
-// A [[probe]] of the case file (DESIGN.md sections 5 and 7): a quantity sampled after every step
+// A [[probe]] of the case file (docs/design.md sections 5 and 7): a quantity sampled after every step
 // and written as one or three columns of probes.csv. Declared here, read by io/case_toml,
 // evaluated by sim/Probes. Indices are 0-based (the case file numbers walls from 1).
 #include <array>

@@ -1,5 +1,5 @@
 #pragma once
-// Sliding surfaces ([[basal]], DESIGN.md sections 4 and 5): the terrain a landslide slides on.
+// Sliding surfaces ([[basal]], docs/design.md sections 4 and 5): the terrain a landslide slides on.
 // A surface is sampled as basal nodes at the node spacing; they are Eulerian (they never move),
 // become active only while a kept tet uses them, and carry the Navier slip law with a
 // pressure-dependent friction threshold of the material that slides over them. The region
@@ -20,7 +20,7 @@
 
 namespace frana::model {
 
-/// The slip law of one material on a sliding surface (DESIGN.md 4, seed 5.18 and 5.26):
+/// The slip law of one material on a sliding surface (docs/design.md section 4, seed 5.18 and 5.26):
 /// traction t = -(1/beta~) u_slip with
 ///   1/beta~ = mu_b / h_slip + p+ tan(phi_b) (1 - exp(-N_slip |u_slip|)) / |u_slip|,
 /// mu_b the material's apparent viscosity with its friction angle replaced by phi_b.

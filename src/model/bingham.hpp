@@ -1,5 +1,5 @@
 #pragma once
-// Regularised Bingham fluid (Papanastasiou), DESIGN.md section 4:
+// Regularised Bingham fluid (Papanastasiou), docs/design.md section 4:
 //   sigma_D = 2 mu_a d,  mu_a = mu + tau0 (1 - exp(-N g)) / g,  g = sqrt(2 d:d).
 // In simple shear (g = shear rate) the shear stress is mu g + tau0 (1 - exp(-N g)): the yield
 // stress tau0 is reached once N g >> 1. At g -> 0 mu_a tends to mu + tau0 N.

@@ -1,5 +1,5 @@
 #pragma once
-// Rigid-viscoplastic, pressure-sensitive Drucker-Prager material (seed eq. 3.69), as DESIGN.md
+// Rigid-viscoplastic, pressure-sensitive Drucker-Prager material (seed eq. 3.69), as docs/design.md
 // section 4 settles it:
 //   sigma_D = mu_f d,  mu_f = 2/3 [mu + alpha p+ tan(phi) (1 - exp(-N g)) / g],
 //   g = sqrt(2/3 d:d),  p+ = max(p, 0),  and mu_f -> 2/3 (mu + alpha p+ tan(phi) N) at g -> 0.

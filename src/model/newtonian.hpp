@@ -1,5 +1,5 @@
 #pragma once
-// Newtonian fluid (DESIGN.md section 4): sigma_D = 2 mu d.
+// Newtonian fluid (docs/design.md section 4): sigma_D = 2 mu d.
 #include <string>
 
 #include "core/error.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // The initial particles of a case: wall nodes sampled from the walls, basal nodes from the
 // sliding surfaces, then each block filled with particles at spacing h. Order and clipping
-// (DESIGN.md section 5):
+// (docs/design.md section 5):
 // 1. box and plane walls;
 // 2. each [[basal]] surface (flag basal, boundary id = its 0-based index in CaseSpec::basal,
 //    with normal and tributary area), without the nodes inside a wall's solid, below an earlier

@@ -1,5 +1,5 @@
 #pragma once
-// The probes of a run (DESIGN.md sections 5 and 7): the case's [[probe]]s evaluated on the state
+// The probes of a run (docs/design.md sections 5 and 7): the case's [[probe]]s evaluated on the state
 // after every step, written as rows of probes.csv and summarised (min, max, final) for
 // summary.json.
 //

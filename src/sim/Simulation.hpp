@@ -1,7 +1,7 @@
 #pragma once
-// The driver of `frana run` (DESIGN.md section 3): per step remesh, solve and move, record
+// The driver of `frana run` (docs/design.md section 3): per step remesh, solve and move, record
 // (probes, output), add and remove particles; with the time-step control, the divergence
-// watch and the bookkeeping that ends in OUT/summary.json (DESIGN.md section 7).
+// watch and the bookkeeping that ends in OUT/summary.json (docs/design.md section 7).
 //
 // Files written to the output folder:
 //   results.pvd, vtk/step_NNNNN.vtu   the state every output.every seconds (and at the end)

@@ -1,6 +1,6 @@
 #pragma once
 // The divergence watch of `frana run`: the bound on |v| that no sound flow of the case reaches,
-// the worst node of the cloud, and the messages that name it (DESIGN.md section 7).
+// the worst node of the cloud, and the messages that name it (docs/design.md section 7).
 #include <filesystem>
 #include <optional>
 #include <string>

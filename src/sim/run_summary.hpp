@@ -1,5 +1,5 @@
 #pragma once
-// What `frana run` returns and writes to OUT/summary.json at the end (DESIGN.md section 7): made
+// What `frana run` returns and writes to OUT/summary.json at the end (docs/design.md section 7): made
 // from the run's state (sim/RunState.hpp) and its volumes on the last mesh.
 #include <filesystem>
 #include <optional>

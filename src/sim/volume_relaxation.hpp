@@ -1,5 +1,5 @@
 #pragma once
-// Volume relaxation (numerics.volume_relaxation, docs/solver-notes.md): each material's
+// Volume relaxation (numerics.volume_relaxation, docs/solver.md): each material's
 // continuity equation asks for the rate that restores 1 / volume_relaxation of its missing
 // volume in the step, against its volume at t = 0 less what has left the domain, flying nodes
 // counted, measured on the step's fresh mesh, so that a resumed run asks for what the unbroken

@@ -1,5 +1,5 @@
 #pragma once
-// The force of the flow on each rigid wall, for the force probes (DESIGN.md sections 5 and 7):
+// The force of the flow on each rigid wall, for the force probes (docs/design.md sections 5 and 7):
 // the material's traction integrated over the wall faces that the step's mesh wets.
 #include <vector>
 
@@ -21,7 +21,7 @@ namespace frana::sim {
 /// - sigma_D = 2 mu_e d of the tet, d = fem::strain_rate of the tet at the cloud's positions
 ///   and velocities (wall nodes carry their wall's velocity), mu_e = the mean over the tet's
 ///   moving nodes of model::effective_viscosity(material, regularisation_N, d:d, mean p of the
-///   tet), as the solver evaluates it (DESIGN.md section 4).
+///   tet), as the solver evaluates it (docs/design.md section 4).
 /// Geometry from the cloud's current positions: right after a step, the step's mesh with its
 /// moving nodes moved, the geometry the fractional step solves on (wall nodes never move, so
 /// the wetted faces themselves are those of the remesh).

@@ -60,13 +60,13 @@ struct FractionalStepParams {
     /// projection of grad p^n and tau = (c rho / dt + 4 mu / h^2 + 2 rho |v| / h)^-1; this
     /// is c (0 = no stabilisation). 1, the usual dynamic weighting, drains volume in flows
     /// whose pressure evolves (the term is lagged in p^n); 10 keeps the dam break's volume
-    /// within 2 % and its wall pressure smoother than without (docs/solver-notes.md).
+    /// within 2 % and its wall pressure smoother than without (docs/solver.md).
     real stabilisation = 10.0;
     /// A free-surface node's pressure goes to zero over this many steps (1/surface_release of
     /// it per step; 1 = at once). A node that the alpha shape puts on the surface for a step
     /// from inside the flow carries kPa there; zeroed at once, the solved pressure kicks the
     /// nodes around it (the impulse wave's surface turned rough, a sheet ran ahead of its
-    /// crest at 5 m/s; docs/solver-notes.md).
+    /// crest at 5 m/s; docs/solver.md).
     real surface_release = 2.0;
     SolveControls momentum{1e-8, 5000};
     /// 1e-4 of the right-hand side (the divergence of the predicted velocity), from dp = 0:

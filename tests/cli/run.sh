@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `frana run`: a short run writes every output of DESIGN 7 and nothing half-written; a run
+# `frana run`: a short run writes every output of docs/design.md section 7 and nothing half-written; a run
 # that diverges exits 2 with one line, keeps its outputs and says so in summary.json; an
 # unknown solver is one line and writes nothing.
 # Usage: run.sh FRANA_EXECUTABLE SOURCE_DIR OUT_DIR

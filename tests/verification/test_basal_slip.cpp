@@ -1,4 +1,4 @@
-// Basal slip (DESIGN.md 4, seed 5.8 and 5.18-5.40): the Navier slip law with a pressure
+// Basal slip (docs/design.md section 4, seed 5.8 and 5.18-5.40): the Navier slip law with a pressure
 // threshold on Eulerian basal nodes, through the whole driver (case file, seeding, remeshing,
 // the fractional step).
 //
@@ -232,7 +232,7 @@ std::filesystem::path write_chute(const std::string& name, real R, real length, 
     return file;
 }
 
-/// The no-flux penalty on a curved sliding surface (DESIGN.md 4): a slurry (Newtonian,
+/// The no-flux penalty on a curved sliding surface (docs/design.md section 4): a slurry (Newtonian,
 /// mu = 0.1 Pa s) sliding down a half-cylinder chute tilted 20 degrees. The penalty leaves a normal
 /// velocity of about p / (1/eps) = rho g d / 1e7 ~ 1e-5 m/s against a tangential speed of order
 /// 0.1-1 m/s, so on every active basal node that carries the flow (|v_t| above a tenth of the

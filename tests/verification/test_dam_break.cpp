@@ -170,7 +170,7 @@ TEST_F(DamBreak, SurgeFrontIsBehindRittersAndAdvances) {
 // The volume bound of issue 3 at the case's own step, dt = 5e-4. The solver loses 1.3-2.1 %
 // by T = 3 here (first order in dt: the thin surge's nodes are on the free surface and carry
 // no continuity equation); the volume control's surface refinement gives it back (measured:
-// 0.47 % at worst, +0.05 % at the end; without it 2.2 % and -2.1 %; docs/solver-notes.md).
+// 0.47 % at worst, +0.05 % at the end; without it 2.2 % and -2.1 %; docs/solver.md).
 TEST_F(DamBreak, VolumeWithinTwoPercentUpToT3) {
     const auto& summary = run();
     const real worst = worst_volume_change(out() / "probes.csv");
@@ -197,7 +197,7 @@ TEST(DamBreakHalfStepNightly, VolumeWithinTwoPercentUpToT3) {
 // deceleration; measured 1.03-1.17 from T = 1.4 on). It catches a pressure that drifts by a
 // smooth field the continuity equation does not see: with the pressure increment started from
 // the last step's, the ratio went from 0.85 (T = 0.7) to 3.8 (T = 1.4) and -4.7 (T = 1.7),
-// with -3.1 kPa at the bottom where the exact solve has +2.3 kPa (docs/solver-notes.md).
+// with -3.1 kPa at the bottom where the exact solve has +2.3 kPa (docs/solver.md).
 TEST_F(DamBreak, PressureAtTheBackWallIsNearHydrostatic) {
     run();
     const auto steps = frana::io::read_pvd(out() / "results.pvd");
@@ -233,7 +233,7 @@ TEST_F(DamBreak, PressureAtTheBackWallIsNearHydrostatic) {
     EXPECT_GE(checked, 5);
 }
 
-// Not met yet (docs/solver-notes.md): at L/25 the front runs +8 % (T = 0.77) to +18 %
+// Not met yet (docs/solver.md): at L/25 the front runs +8 % (T = 0.77) to +18 %
 // (T = 2.32) ahead of the experiment; the bound is 10 % for 0.5 <= T <= 2.5.
 TEST_F(DamBreak, DISABLED_SurgeFrontWithinTenPercentOfKoshizukaOka) {
     const auto& c = front_comparison();

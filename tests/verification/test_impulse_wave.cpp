@@ -83,7 +83,7 @@ TEST(ImpulseWaveNightly, WaterVolumeWithinThreePercent) {
 
 // With the case's volume relaxation (10 steps): measured -0.1 % at t = 1.5 s (-1.4 ... +1.7 %
 // over the run); without it +3.1 % (6 % at worst, while the slide accelerates on the ramp;
-// docs/solver-notes.md "Volume relaxation").
+// docs/solver.md "Volume relaxation").
 TEST(ImpulseWaveNightly, GravelVolumeWithinThreePercent) {
     EXPECT_LT(std::abs(wave().gravel_volume), 0.03);
 }

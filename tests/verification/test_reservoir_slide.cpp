@@ -197,7 +197,7 @@ TEST_F(ReservoirSlide, WaterVolumeWithinThreePercent) {
 
 // The gravel's volume at 1 s, with the case's volume relaxation (10 steps): measured +0.2 %
 // (+3.4 % at worst, while it plunges in). Without it +7.7 % (+29 % at 0.2-0.3 s): the mass
-// gains at its lateral contact line as it spreads (docs/solver-notes.md).
+// gains at its lateral contact line as it spreads (docs/solver.md).
 TEST_F(ReservoirSlide, GravelVolumeWithinThreePercent) {
     const CaseRun& r = run();
     ASSERT_EQ(r.summary.status, "completed") << r.summary.failure;

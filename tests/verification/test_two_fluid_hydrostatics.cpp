@@ -2,7 +2,7 @@
 // Newtonian layer (H2 = 0.05 m, rho2 = 1800, mu2 = 1 Pa s), 1 s. The pressure must follow the
 // piecewise-linear hydrostatic profile through the interface (no jump or spike where the
 // element density changes: the mixed elements take the mean density of their moving nodes,
-// DESIGN.md 4), reach the weight of both layers at the bottom within 3 %, and the interface
+// docs/design.md section 4), reach the weight of both layers at the bottom within 3 %, and the interface
 // must stay flat, each material's nodes keeping their level within h. Remeshed every step,
 // from the initial pressure solve, as `frana run` does.
 //
@@ -149,7 +149,7 @@ TEST(TwoFluidHydrostatics, PressureFollowsBothLayersAndTheInterfaceStaysFlat) {
     EXPECT_LT(std::abs(end.dense_top - start.dense_top), h);
     EXPECT_LT(std::abs(end.water_bottom - start.water_bottom), h);
     // Currents: a continuous P1 pressure cannot balance a density that jumps inside the mixed
-    // elements of a jittered interface (docs/solver-notes.md, "Two fluids at rest"), and each
+    // elements of a jittered interface (docs/solver.md, "Two fluids at rest"), and each
     // remesh draws that layer anew, so they do not die out. They must stay at the scale of the
     // physical relaxation of the seeded roughness: twice it bounds them, where a mis-weighted
     // load moves nodes at a good fraction of sqrt(g h) (0.1-0.3 m/s). Bounded below the upper
