@@ -46,7 +46,7 @@ struct NumericsSpec {
     real alpha = 1.4; ///< alpha-shape parameter: keep tets with R <= alpha h, > 1
     real picard_tol = 1e-2;
     int picard_max = 6;
-    real N = 1000;      ///< rheology regularisation, 1/s
+    real N = 1000;      ///< rheology regularisation N, s
     real N_slip = 1000; ///< slip-law regularisation, s/m
     real penalty = 1e7; ///< 1/eps of the no-flux penalty
     /// The convective term of the Eulerian basal nodes (seed 5.28). Off by default: lagged in
