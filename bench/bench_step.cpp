@@ -89,7 +89,7 @@ void run(int threads, int steps, real h, real pressure_tolerance, int materials)
         stages.tessellation += mesher.timings().tessellation;
         stages.alpha_shape += mesher.timings().alpha_shape;
         stages.boundary += mesher.timings().boundary;
-        const auto r = scheme.advance(cloud, m, {params.dt});
+        const auto r = scheme.advance(cloud, m, {params.dt, {}});
         assembly_s += r.assembly_seconds;
         solve_s += r.solve_seconds;
         momentum_s += r.momentum_seconds;

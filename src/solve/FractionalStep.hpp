@@ -102,7 +102,7 @@ struct StepInputs {
     /// Per material, a volume rate (1/s) the continuity equation asks of that material's
     /// elements (solve/volume_source.hpp); empty or zero: div v = 0. The driver sets it from
     /// the material's missing volume (numerics.volume_relaxation).
-    std::span<const real> dilatation;
+    std::span<const real> dilatation{};
 };
 
 class FractionalStep {

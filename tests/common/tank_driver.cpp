@@ -41,7 +41,7 @@ void TankDriver::initial_pressure() {
 void TankDriver::run(int steps, const std::function<void(int)>& after_step) {
     for (int s = 0; s < steps; ++s) {
         const auto& mesh = mesher_.remesh(cloud_, solids_);
-        scheme_->advance(cloud_, mesh, {dt_});
+        scheme_->advance(cloud_, mesh, {dt_, {}});
         sim::move_particles(cloud_, mesh, solids_, dt_, spec_.gravity);
         if (after_step) after_step(s);
     }
