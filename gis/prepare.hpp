@@ -1,7 +1,7 @@
 #pragma once
-// The GIS pipeline (docs/design.md section 6): from the [gis] section of a case to georeferenced node
-// sets. The DEM and the body rasters are resampled to the node grid, releases and reservoirs are
-// filled with particles, walls become wall nodes and the sliding surface becomes basal nodes;
+// The GIS pipeline (docs/design.md section 6): from the [gis] section of a case to georeferenced
+// node sets. The DEM and the body rasters are resampled to the node grid, releases and reservoirs
+// are filled with particles, walls become wall nodes and the sliding surface becomes basal nodes;
 // every position is local, relative to the origin (node (0, 0) of the grid at elevation 0).
 #include <array>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 // OUT/envelope.h5: what a run leaves on its sliding surface, accumulated at every step so that
-// maps can be drawn without a full time series (docs/design.md sections 7 and 8). `frana run` writes
-// it (sim/Envelope) at every output and at the end; `frana post` reads it (postprocess/).
+// maps can be drawn without a full time series (docs/design.md sections 7 and 8). `frana run`
+// writes it (sim/Envelope) at every output and at the end; `frana post` reads it (postprocess/).
 // The same arrays also travel in the checkpoint, so a resumed run continues the maxima.
 //
 // One row per basal node, in the order the run created them (basal nodes are never removed).

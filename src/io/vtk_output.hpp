@@ -1,7 +1,7 @@
 #pragma once
-// VTK XML output of a run (docs/design.md section 7): one .vtu per output step holding the nodes and
-// the kept tetrahedra, and a .pvd time series that ParaView opens as one animated dataset.
-// VTK itself stays in vtk_output.cpp.
+// VTK XML output of a run (docs/design.md section 7): one .vtu per output step holding the nodes
+// and the kept tetrahedra, and a .pvd time series that ParaView opens as one animated dataset. VTK
+// itself stays in vtk_output.cpp.
 #include <array>
 #include <cstddef>
 #include <cstdint>

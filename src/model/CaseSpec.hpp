@@ -1,7 +1,7 @@
 #pragma once
 // Everything a case file declares, validated, in SI units (angles in degrees). Built by
-// io/case_toml from a TOML file (docs/design.md section 5); consumed by the seeding, the mesher and,
-// later, the solver. Defaults live here, beside the fields that use them.
+// io/case_toml from a TOML file (docs/design.md section 5); consumed by the seeding, the mesher
+// and, later, the solver. Defaults live here, beside the fields that use them.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -76,7 +76,8 @@ struct NumericsSpec {
     real advected_alpha = 0;
     /// Restore each material's missing kept volume (against t = 0, its flying nodes counted)
     /// over this many steps, by a uniform volume rate in its continuity equation
-    /// (solve::StepInputs::dilatation, solve/volume_source.hpp; docs/solver.md, "Volume relaxation"); 0 = off.
+    /// (solve::StepInputs::dilatation, solve/volume_source.hpp; docs/solver.md, "Volume
+    /// relaxation"); 0 = off.
     real volume_relaxation = 0;
     /// The pressure a node brings to the free surface goes to zero over this many steps: each
     /// step takes 1/surface_release of what is left (FractionalStep; docs/solver.md,

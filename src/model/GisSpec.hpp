@@ -1,6 +1,6 @@
 #pragma once
-// The [gis] section of a case (docs/design.md sections 5 and 6): which rasters and vector files make
-// the terrain, the landslide bodies, the reservoirs, the walls and the observations. Paths are
+// The [gis] section of a case (docs/design.md sections 5 and 6): which rasters and vector files
+// make the terrain, the landslide bodies, the reservoirs, the walls and the observations. Paths are
 // absolute here (io/case_toml resolves them from the case file's folder); coordinates are in the
 // working CRS unless a field says otherwise. The files themselves are read by gis/.
 #include <array>

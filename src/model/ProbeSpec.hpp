@@ -1,6 +1,6 @@
 #pragma once
-// A [[probe]] of the case file (docs/design.md sections 5 and 7): a quantity sampled after every step
-// and written as one or three columns of probes.csv. Declared here, read by io/case_toml,
+// A [[probe]] of the case file (docs/design.md sections 5 and 7): a quantity sampled after every
+// step and written as one or three columns of probes.csv. Declared here, read by io/case_toml,
 // evaluated by sim/Probes. Indices are 0-based (the case file numbers walls from 1).
 #include <array>
 #include <string>

@@ -20,8 +20,8 @@
 
 namespace frana::model {
 
-/// The slip law of one material on a sliding surface (docs/design.md section 4, seed 5.18 and 5.26):
-/// traction t = -(1/beta~) u_slip with
+/// The slip law of one material on a sliding surface (docs/design.md section 4, seed 5.18
+/// and 5.26): traction t = -(1/beta~) u_slip with
 ///   1/beta~ = mu_b / h_slip + p+ tan(phi_b) (1 - exp(-N_slip |u_slip|)) / |u_slip|,
 /// mu_b the material's apparent viscosity with its friction angle replaced by phi_b.
 /// h_slip = 0 is no-slip.

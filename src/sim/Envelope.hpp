@@ -1,9 +1,9 @@
 #pragma once
-// The envelopes of a run on its sliding surfaces (docs/design.md section 7, io/envelope_h5.hpp): per
-// basal node the maximum in time of each material's flow height, the highest water surface,
-// the fastest flow above it, the first arrival of each material and whether water ever stood
-// there. Updated after every step from the cloud and the kept tets of the step's mesh; written
-// as OUT/envelope.h5 and OUT/envelope.vtu; carried by the checkpoint (EnvelopeState).
+// The envelopes of a run on its sliding surfaces (docs/design.md section 7, io/envelope_h5.hpp):
+// per basal node the maximum in time of each material's flow height, the highest water surface, the
+// fastest flow above it, the first arrival of each material and whether water ever stood there.
+// Updated after every step from the cloud and the kept tets of the step's mesh; written as
+// OUT/envelope.h5 and OUT/envelope.vtu; carried by the checkpoint (EnvelopeState).
 //
 // Definitions (docs/envelope.md):
 // - the column of basal node b is the vertical line up from its position. It starts at the

@@ -1,6 +1,6 @@
 #pragma once
-// The probes of a run (docs/design.md sections 5 and 7): the case's [[probe]]s evaluated on the state
-// after every step, written as rows of probes.csv and summarised (min, max, final) for
+// The probes of a run (docs/design.md sections 5 and 7): the case's [[probe]]s evaluated on the
+// state after every step, written as rows of probes.csv and summarised (min, max, final) for
 // summary.json.
 //
 // What each kind measures, on the nodes of its material that are not isolated (a lone splash

@@ -1,6 +1,6 @@
 #pragma once
-// What `frana run` returns and writes to OUT/summary.json at the end (docs/design.md section 7): made
-// from the run's state (sim/RunState.hpp) and its volumes on the last mesh.
+// What `frana run` returns and writes to OUT/summary.json at the end (docs/design.md section 7):
+// made from the run's state (sim/RunState.hpp) and its volumes on the last mesh.
 #include <filesystem>
 #include <optional>
 #include <string>

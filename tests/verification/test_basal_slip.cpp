@@ -1,6 +1,6 @@
-// Basal slip (docs/design.md section 4, seed 5.8 and 5.18-5.40): the Navier slip law with a pressure
-// threshold on Eulerian basal nodes, through the whole driver (case file, seeding, remeshing,
-// the fractional step).
+// Basal slip (docs/design.md section 4, seed 5.8 and 5.18-5.40): the Navier slip law with a
+// pressure threshold on Eulerian basal nodes, through the whole driver (case file, seeding,
+// remeshing, the fractional step).
 //
 // Couette flow (seed eq. 5.40): a layer of Newtonian fluid between a sliding surface at z = 0
 // and a lid at z = H moving at U. With the slip law t = -(mu / h_slip) u_slip the steady profile

@@ -99,11 +99,11 @@ TEST(HydrostaticTank, WaterAtRestKeepsHydrostaticPressureAndVolume) {
 }
 
 // A tank full to its lid: no free surface, so the pressure equation has no Dirichlet row and
-// fixes the pressure only up to a constant; one row holds the level (solve/PressureConstraints.hpp).
-// The water stays at rest with the hydrostatic difference between the floor and the lid, to
-// the open tank's bounds. (Here the right-hand side is consistent, no-slip walls all round,
-// and the solve converges with or without the pin; the group the pin is for is driven by
-// slipping basal nodes or the volume relaxation, as on the impulse wave's ramp.)
+// fixes the pressure only up to a constant; one row holds the level
+// (solve/PressureConstraints.hpp). The water stays at rest with the hydrostatic difference between
+// the floor and the lid, to the open tank's bounds. (Here the right-hand side is consistent,
+// no-slip walls all round, and the solve converges with or without the pin; the group the pin is
+// for is driven by slipping basal nodes or the volume relaxation, as on the impulse wave's ramp.)
 TEST(HydrostaticTank, ClosedFullTankStaysAtRest) {
     const real g = 9.81, H = 0.1;
     const TankRun r = run_tank(true, 0.2, true);

@@ -2,9 +2,9 @@
 // Newtonian layer (H2 = 0.05 m, rho2 = 1800, mu2 = 1 Pa s), 1 s. The pressure must follow the
 // piecewise-linear hydrostatic profile through the interface (no jump or spike where the
 // element density changes: the mixed elements take the mean density of their moving nodes,
-// docs/design.md section 4), reach the weight of both layers at the bottom within 3 %, and the interface
-// must stay flat, each material's nodes keeping their level within h. Remeshed every step,
-// from the initial pressure solve, as `frana run` does.
+// docs/design.md section 4), reach the weight of both layers at the bottom within 3 %, and the
+// interface must stay flat, each material's nodes keeping their level within h. Remeshed every
+// step, from the initial pressure solve, as `frana run` does.
 //
 // The layers are those of the discrete materials: the nodes on the blocks' shared face belong
 // to the dense block, so the mixed elements above them carry dense mass up to about H2 + h/2.
