@@ -145,6 +145,16 @@ AddRemoveCounts add_remove_particles(model::ParticleCloud& cloud, const TetMesh&
     const std::vector<model::NodeInit> add = nodes_to_add(cloud, mesh, solids, p);
     AddRemoveCounts counts;
     counts.removed = static_cast<index_t>(std::count(remove.begin(), remove.end(), 1));
+    const auto tally = [](std::vector<index_t>& by_material, index_t m) {
+        if (m < 0) return;
+        if (static_cast<std::size_t>(m) >= by_material.size())
+            by_material.resize(static_cast<std::size_t>(m) + 1, 0);
+        ++by_material[static_cast<std::size_t>(m)];
+    };
+    const auto mat = cloud.material();
+    for (index_t i = 0; i < cloud.size(); ++i)
+        if (remove[static_cast<std::size_t>(i)]) tally(counts.removed_by_material, mat[i]);
+    for (const auto& node : add) tally(counts.added_by_material, node.material);
     if (counts.removed > 0) counts.new_index = cloud.remove(remove);
     for (const auto& node : add) cloud.add(node);
     counts.added = static_cast<index_t>(add.size());

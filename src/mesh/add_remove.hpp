@@ -22,6 +22,9 @@ struct AddRemoveParams {
 struct AddRemoveCounts {
     index_t removed = 0;
     index_t added = 0;
+    /// The same per material id (as long as the largest material id among the moving nodes).
+    std::vector<index_t> removed_by_material;
+    std::vector<index_t> added_by_material;
     /// Old index -> new index of each node (invalid_index if removed); empty if none was.
     std::vector<index_t> new_index;
 };

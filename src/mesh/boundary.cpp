@@ -69,6 +69,8 @@ void update_node_state(const TetMesh& mesh, model::ParticleCloud& cloud) {
     auto flags = cloud.flags();
     auto volume = cloud.volume();
     const auto x = cloud.position();
+    // A particle that leaves the mesh keeps the volume it had there while it flies.
+    std::vector<real> carried(volume.begin(), volume.end());
     for (index_t i = 0; i < cloud.size(); ++i) {
         flags[i] = static_cast<model::Flags>(flags[i] & ~model::mesh_state_flags);
         volume[i] = 0;
@@ -86,8 +88,10 @@ void update_node_state(const TetMesh& mesh, model::ParticleCloud& cloud) {
         for (index_t v : mesh.boundary_faces[k]) flags[v] |= model::NodeFlag::free_surface;
     }
     for (index_t i = 0; i < cloud.size(); ++i)
-        if (!model::is_fixed(flags[i]) && !model::has(flags[i], model::NodeFlag::active))
+        if (!model::is_fixed(flags[i]) && !model::has(flags[i], model::NodeFlag::active)) {
             flags[i] |= model::NodeFlag::isolated;
+            volume[i] = carried[static_cast<std::size_t>(i)];
+        }
 }
 
 index_t drop_contact_wedges(TetMesh& mesh, std::span<const Vec3> x,

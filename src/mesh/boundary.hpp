@@ -21,7 +21,8 @@ void find_boundary_faces(TetMesh& mesh, std::span<const model::Flags> flags);
 /// `active` = in a kept tet; `isolated` = moving node in no kept tet; `free_surface` = node on
 /// a face against air, moving or fixed (a wall node at a contact line, or above the water in a
 /// contact-line wedge, is in the air: p = 0 there too). Nodal volume = a quarter of the volume of
-/// each kept tet around it.
+/// each kept tet around it; an isolated node keeps the nodal volume it had (the volume it carries
+/// in flight, counted as its material's by the volume ledger).
 void update_node_state(const TetMesh& mesh, model::ParticleCloud& cloud);
 
 /// Drops the contact-line wedges. Where the fluid meets a wall, the alpha shape bridges the gap

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "sim/volume_ledger.hpp"
 
 namespace frana::sim {
 
@@ -48,6 +49,8 @@ struct RunState {
     /// number (CaseSpec::domain; zero without one).
     std::vector<real> outflow;
     index_t left_domain = 0;
+    /// Where each material's volume went, step by step (sim/volume_ledger.hpp).
+    VolumeLedger ledger;
     std::vector<std::string> warnings;
 
     // Of this segment only (not in the checkpoint).

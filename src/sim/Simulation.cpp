@@ -17,6 +17,7 @@
 #include "sim/divergence.hpp"
 #include "sim/domain.hpp"
 #include "sim/move_particles.hpp"
+#include "sim/volume_ledger.hpp"
 #include "sim/volume_relaxation.hpp"
 
 namespace frana::sim {
@@ -120,11 +121,20 @@ void Simulation::start() {
     const Stopwatch clock;
     mesh_ = &mesher_.remesh(cloud_, solids_);
     state_.timings.tessellation += clock.seconds();
+    const index_t materials = spec_.materials.size();
     if (state_.resumed_from) {
+        // A checkpoint without a ledger: the ledger starts from the volumes at t = 0, and what
+        // changed up to the checkpoint counts as the remeshing's.
+        if (state_.ledger.empty()) {
+            state_.ledger = VolumeLedger(state_.volume_start, std::vector<real>(materials, 0.0));
+            state_.ledger.close(mesh::kept_volume_by_material(*mesh_, cloud_, materials),
+                                flying_volume(cloud_, materials), state_.outflow);
+        }
         take_step(nullptr); // the scheme
         return;
     }
-    state_.volume_start = mesh::kept_volume_by_material(*mesh_, cloud_, spec_.materials.size());
+    state_.volume_start = mesh::kept_volume_by_material(*mesh_, cloud_, materials);
+    state_.ledger = VolumeLedger(state_.volume_start, flying_volume(cloud_, materials));
     take_step(nullptr); // the scheme and the initial pressure
     state_.courant_h = mesh_->h;
     record();
@@ -175,6 +185,7 @@ bool Simulation::step() {
     // (incompressibility), the change from one step's "moved" to the next one's "remeshed" is
     // the remeshing's and the add/remove's.
     r.volume_remeshed = mesh::kept_volume(*mesh_, cloud_.position());
+    r.remeshed = mesh::kept_volume_by_material(*mesh_, cloud_, spec_.materials.size());
 
     const std::optional<solve::StepReport> report = take_step(&r.dt);
     if (!report) return false;
@@ -210,7 +221,10 @@ RunSummary Simulation::finish() {
         mesh_ = &mesher_.remesh(cloud_, solids_);
         state_.timings.tessellation += clock.seconds();
     }
-    auto volume_end = mesh::kept_volume_by_material(*mesh_, cloud_, spec_.materials.size());
+    const index_t materials = spec_.materials.size();
+    auto volume_end = mesh::kept_volume_by_material(*mesh_, cloud_, materials);
+    std::vector<real> flying_end = flying_volume(cloud_, materials);
+    state_.ledger.close(volume_end, flying_end, state_.outflow);
     // The envelope at the end: also of a run that diverged (its steps up to the last good
     // one), unless the last output wrote it already.
     state_.timings.output += recorder_->finish();
@@ -219,7 +233,7 @@ RunSummary Simulation::finish() {
     tm.other =
         std::max(0.0, state_.wall_seconds - tm.tessellation - tm.assembly - tm.solve - tm.output);
     show_progress(true);
-    RunSummary summary = RunSummary::of(state_, std::move(volume_end));
+    RunSummary summary = RunSummary::of(state_, std::move(volume_end), std::move(flying_end));
     write_summary(options_.out / "summary.json", spec_, summary, recorder_->probes(),
                   recorder_->envelope(), options_.threads);
     return summary;
@@ -359,7 +373,16 @@ void Simulation::add_and_remove(StepRecord& r) {
     if (counts.removed > 0 || left > 0) recorder_->reindex(cloud_);
     r.added = counts.added;
     r.removed = counts.removed;
+    r.added_by_material = counts.added_by_material;
+    r.removed_by_material = counts.removed_by_material;
     r.advected_kept = mesh_->advected_kept;
+    const index_t materials = spec_.materials.size();
+    r.added_by_material.resize(static_cast<std::size_t>(materials), 0);
+    r.removed_by_material.resize(static_cast<std::size_t>(materials), 0);
+    r.outflow = state_.outflow;
+    state_.ledger.count_nodes(r.added_by_material, r.removed_by_material);
+    r.ledger =
+        state_.ledger.step(r.remeshed, r.volumes, flying_volume(cloud_, materials), state_.outflow);
 }
 
 // --- outputs and bookkeeping ---------------------------------------------------------------------

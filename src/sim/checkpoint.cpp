@@ -200,6 +200,7 @@ void write_checkpoint(const fs::path& file, const model::CaseSpec& spec,
         {"probes.min", 1, probes.min},
         {"probes.max", 1, probes.max},
     };
+    if (!p.ledger.empty()) arrays.push_back({"run.volume_ledger", 1, p.ledger.values()});
     if (envelope != nullptr)
         add_envelope(arrays, *envelope, static_cast<std::size_t>(basal_count(cloud)),
                      spec.materials.size());
@@ -251,6 +252,10 @@ Checkpoint read_checkpoint(const fs::path& file, const model::CaseSpec& spec,
         std::copy(o.begin(), o.begin() + static_cast<std::ptrdiff_t>(nmat), p.outflow.begin());
         p.left_domain = static_cast<index_t>(o[nmat]);
     }
+    // Checkpoints written before the ledger existed have none: the run starts one on resuming.
+    if (a.has("run.volume_ledger"))
+        p.ledger =
+            VolumeLedger::from_values(a.get("run.volume_ledger", 6 * nmat), spec.materials.size());
 
     const ProbeSet probes(spec);
     const std::size_t columns = probes.columns().size();

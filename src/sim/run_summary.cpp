@@ -11,7 +11,8 @@
 
 namespace frana::sim {
 
-RunSummary RunSummary::of(const RunState& state, std::vector<real> volume_end) {
+RunSummary RunSummary::of(const RunState& state, std::vector<real> volume_end,
+                          std::vector<real> flying_end) {
     RunSummary s;
     s.status = state.status;
     s.end_time = state.time;
@@ -22,6 +23,8 @@ RunSummary RunSummary::of(const RunState& state, std::vector<real> volume_end) {
     s.timings = state.timings;
     s.volume_start = state.volume_start;
     s.volume_end = std::move(volume_end);
+    s.flying_end = std::move(flying_end);
+    s.ledger = state.ledger;
     s.outflow = state.outflow;
     s.left_domain = state.left_domain;
     s.warnings = state.warnings;
@@ -75,21 +78,38 @@ void write_summary(const std::filesystem::path& file, const model::CaseSpec& spe
         change[spec.materials[k].name] = json_number(v0 > 0 ? v1 / v0 - 1 : 0);
     }
     j["volume_change"] = change;
-    // What left the domain is gone from the kept volume but was not lost by the scheme: the
-    // balance adds it back.
+    // What left the domain and what flies is gone from the kept volume but was not lost by the
+    // scheme: the balance adds both back.
     nlohmann::ordered_json outflow = nlohmann::ordered_json::object();
     nlohmann::ordered_json balance = nlohmann::ordered_json::object();
+    nlohmann::ordered_json ledger = nlohmann::ordered_json::object();
     for (index_t k = 0; k < spec.materials.size(); ++k) {
         const auto u = static_cast<std::size_t>(k);
+        const std::string& name = spec.materials[k].name;
         const real v0 = s.volume_start[u];
         const real out = u < s.outflow.size() ? s.outflow[u] : 0;
-        outflow[spec.materials[k].name] = json_number(out);
-        balance[spec.materials[k].name] =
-            json_number(v0 > 0 ? (s.volume_end[u] + out) / v0 - 1 : 0);
+        const real flying = u < s.flying_end.size() ? s.flying_end[u] : 0;
+        outflow[name] = json_number(out);
+        balance[name] = json_number(v0 > 0 ? (s.volume_end[u] + flying + out) / v0 - 1 : 0);
+        if (u >= s.ledger.start().size()) continue;
+        const real start = s.ledger.start()[u];
+        const auto relative = [start](real v) { return json_number(start > 0 ? v / start : 0); };
+        ledger[name] = {{"start", start},
+                        {"kept", s.volume_end[u]},
+                        {"flying", flying},
+                        {"outflow", out},
+                        {"solver", s.ledger.solver()[u]},
+                        {"remesh", s.ledger.remesh()[u]},
+                        {"change", relative(s.ledger.total()[u] - start)},
+                        {"solver_change", relative(s.ledger.solver()[u])},
+                        {"remesh_change", relative(s.ledger.remesh()[u])},
+                        {"added", static_cast<index_t>(s.ledger.added()[u])},
+                        {"removed", static_cast<index_t>(s.ledger.removed()[u])}};
     }
     j["outflow"] = outflow;
     j["left_domain"] = s.left_domain;
     j["volume_balance"] = balance;
+    j["volume_ledger"] = ledger;
     nlohmann::ordered_json pj = nlohmann::ordered_json::object();
     for (const auto& c : probes.summary())
         pj[c.column] = {{"min", json_number(c.min)},

@@ -24,10 +24,12 @@ struct RunSummary {
     RunTimings timings;
     std::vector<real> volume_start; ///< kept mesh volume per material, m3
     std::vector<real> volume_end;
+    std::vector<real> flying_end; ///< volume the flying particles carry at the end, per material
     /// Nodal volume per material of the particles that left the case's domain, m3, and their
     /// number (CaseSpec::domain; zero without one).
     std::vector<real> outflow;
     index_t left_domain = 0;
+    VolumeLedger ledger; ///< closed on the last mesh
     std::vector<std::string> warnings;
     std::string failure;              ///< what went wrong when status is "diverged"
     std::optional<real> resumed_from; ///< time of the checkpoint this run continued from
@@ -36,8 +38,9 @@ struct RunSummary {
     std::optional<real> checkpoint_time; ///< time of the last checkpoint written or kept
 
     /// The summary of a run in `state` whose kept volume per material on its last mesh is
-    /// `volume_end`.
-    [[nodiscard]] static RunSummary of(const RunState& state, std::vector<real> volume_end);
+    /// `volume_end`, with `flying_end` in its isolated particles.
+    [[nodiscard]] static RunSummary of(const RunState& state, std::vector<real> volume_end,
+                                       std::vector<real> flying_end);
 
     [[nodiscard]] double us_per_node_step() const {
         return node_steps > 0 ? 1e6 * wall_seconds / node_steps : 0;

@@ -67,6 +67,23 @@ StepTable::StepTable(const model::MaterialTable& materials) {
         columns_.push_back(number("volume." + materials[k].name, 9, [k](const StepRecord& r) {
             return r.volumes.at(static_cast<std::size_t>(k));
         }));
+    // The ledger's columns, one group per material.
+    for (index_t k = 0; k < materials.size(); ++k) {
+        const auto u = static_cast<std::size_t>(k);
+        const std::string& name = materials[k].name;
+        columns_.push_back(number("solver." + name, 6,
+                                  [u](const StepRecord& r) { return r.ledger.solver.at(u); }));
+        columns_.push_back(number("remesh." + name, 6,
+                                  [u](const StepRecord& r) { return r.ledger.remesh.at(u); }));
+        columns_.push_back(number("flying." + name, 6,
+                                  [u](const StepRecord& r) { return r.ledger.flying.at(u); }));
+        columns_.push_back(
+            number("outflow." + name, 6, [u](const StepRecord& r) { return r.outflow.at(u); }));
+        columns_.push_back(
+            count("added." + name, [u](const StepRecord& r) { return r.added_by_material.at(u); }));
+        columns_.push_back(count("removed." + name,
+                                 [u](const StepRecord& r) { return r.removed_by_material.at(u); }));
+    }
     columns_.push_back(number("t_mesh", 4, field(&StepRecord::t_mesh)));
     columns_.push_back(number("t_assembly", 4, reported(&StepReport::assembly_seconds)));
     columns_.push_back(number("t_solve", 4, reported(&StepReport::solve_seconds)));

@@ -12,6 +12,11 @@
 //   advected_kept                   tets kept by the advected domain
 //   volume_remeshed, volume_moved   kept mesh volume before and after the move, m3
 //   volume.<material>               kept mesh volume of each material after the move, m3
+//   solver.<material>, remesh.<material>   the step's change of the material's volume, m3, by
+//                                   the solver and by the remeshing (sim/volume_ledger.hpp)
+//   flying.<material>               volume the material's isolated particles carry, m3
+//   outflow.<material>              volume of the material that left the domain so far, m3
+//   added.<material>, removed.<material>   particles of the material added and removed
 //   t_mesh, t_assembly, t_solve, t_output   seconds of the step's stages
 #include <functional>
 #include <string>
@@ -20,6 +25,7 @@
 #include "core/types.hpp"
 #include "model/Material.hpp"
 #include "sim/move_particles.hpp"
+#include "sim/volume_ledger.hpp"
 #include "solve/FractionalStep.hpp"
 
 namespace frana::sim {
@@ -38,20 +44,25 @@ struct StepRecord {
     index_t advected_kept = 0;
     real volume_remeshed = 0;
     real volume_moved = 0;
-    std::vector<real> volumes; ///< per material
+    std::vector<real> volumes;  ///< per material
+    std::vector<real> remeshed; ///< per material, kept mesh volume before the move
+    LedgerStep ledger;          ///< the step's solver and remesh parts, flying volume
+    std::vector<real> outflow;  ///< per material, so far
+    std::vector<index_t> added_by_material;
+    std::vector<index_t> removed_by_material;
     double t_mesh = 0;
     double t_output = 0;
 };
 
 class StepTable {
 public:
-    /// The columns for the case's materials (one volume column each).
+    /// The columns for the case's materials (one column of each per-material quantity each).
     explicit StepTable(const model::MaterialTable& materials);
 
     /// "step,time,dt,...": the names of the columns.
     [[nodiscard]] std::string header() const;
-    /// The values of `record`, in the order of header(). `record.volumes` has one value per
-    /// material of the table.
+    /// The values of `record`, in the order of header(). Its per-material vectors have one value
+    /// per material of the table.
     [[nodiscard]] std::string row(const StepRecord& record) const;
 
     struct Column {

@@ -97,6 +97,10 @@ protected:
         state_.restarts = 1;
         state_.timings = {1, 2, 3, 4, 5};
         state_.volume_start = {1e-3, 2e-3};
+        state_.ledger = VolumeLedger(state_.volume_start, std::vector<real>{0, 1e-6 / 3});
+        (void)state_.ledger.step(std::vector<real>{1e-3, 2e-3}, std::vector<real>{0.9e-3, 2e-3},
+                                 std::vector<real>{0, 1e-6}, std::vector<real>{0, 1e-7});
+        state_.ledger.count_nodes(std::vector<index_t>{3, 1}, std::vector<index_t>{7, 2});
         state_.warnings = {"step 3: Picard stopped", "second, with UTF-8: \u00e9"};
         state_.retries = 3; // of this segment: not stored
         state_.resumed_from = state_.checkpoint_time = 0.125;
@@ -155,6 +159,7 @@ TEST_F(CheckpointTest, RoundTripsEveryFieldBitwise) {
     EXPECT_EQ(p.restarts, 1);
     EXPECT_EQ(p.timings.other, 5);
     EXPECT_EQ(p.volume_start, state_.volume_start);
+    EXPECT_EQ(p.ledger.values(), state_.ledger.values());
     EXPECT_EQ(p.warnings, state_.warnings);
     // What belongs to one segment of the run is not stored.
     EXPECT_EQ(p.retries, 0);

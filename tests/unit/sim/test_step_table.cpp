@@ -49,17 +49,26 @@ StepRecord example() {
     r.volume_remeshed = 1.0 / 7;
     r.volume_moved = 2.0 / 7;
     r.volumes = {1e-3 / 3, std::numeric_limits<real>::quiet_NaN()};
+    r.ledger.solver = {-1e-9 / 3, 2e-7};
+    r.ledger.remesh = {4e-6 / 7, -1.0};
+    r.ledger.flying = {0, 1e-5 / 9};
+    r.outflow = {0.25, 0};
+    r.added_by_material = {3, 8};
+    r.removed_by_material = {12, 0};
     r.t_mesh = 12345.678;
     r.t_output = 0;
     return r;
 }
 
-// The columns, their order and names as steps.csv has always had them.
+// The columns, their order and names: those steps.csv has always had, with the ledger's group
+// of each material before the timings.
 TEST(StepTable, HeaderIsTheColumnsOfStepsCsv) {
     EXPECT_EQ(StepTable(materials({"water", "mud"})).header(),
               "step,time,dt,picard,picard_change,momentum_iterations,pressure_iterations,nodes,"
               "isolated,added,removed,pushed_out,pushed_out_terrain,basal_active,basal_slipping,"
               "basal_capped,advected_kept,volume_remeshed,volume_moved,volume.water,volume.mud,"
+              "solver.water,remesh.water,flying.water,outflow.water,added.water,removed.water,"
+              "solver.mud,remesh.mud,flying.mud,outflow.mud,added.mud,removed.mud,"
               "t_mesh,t_assembly,t_solve,t_output");
 }
 
@@ -74,6 +83,10 @@ TEST(StepTable, RowHasTheNumberFormatsOfStepsCsv) {
         r.report.slipping_nodes, r.report.capped_nodes, r.advected_kept);
     expected += fmt::format(",{:.9g},{:.9g}", r.volume_remeshed, r.volume_moved);
     for (real v : r.volumes) expected += fmt::format(",{:.9g}", v);
+    for (std::size_t m = 0; m < 2; ++m)
+        expected += fmt::format(",{:.6g},{:.6g},{:.6g},{:.6g},{},{}", r.ledger.solver[m],
+                                r.ledger.remesh[m], r.ledger.flying[m], r.outflow[m],
+                                r.added_by_material[m], r.removed_by_material[m]);
     expected += fmt::format(",{:.4g},{:.4g},{:.4g},{:.4g}", r.t_mesh, r.report.assembly_seconds,
                             r.report.solve_seconds, r.t_output);
     EXPECT_EQ(StepTable(materials({"water", "mud"})).row(r), expected);
@@ -83,14 +96,21 @@ TEST(StepTable, RowHasTheNumberFormatsOfStepsCsv) {
 TEST(StepTable, RowHasAFieldPerHeaderColumn) {
     for (const auto& m : {materials({}), materials({"a"}), materials({"a", "b", "c"})}) {
         StepRecord r = example();
-        r.volumes.assign(static_cast<std::size_t>(m.size()), 0.5);
+        const auto n = static_cast<std::size_t>(m.size());
+        r.volumes.assign(n, 0.5);
+        r.ledger.solver.assign(n, 0.1);
+        r.ledger.remesh.assign(n, 0.2);
+        r.ledger.flying.assign(n, 0.3);
+        r.outflow.assign(n, 0.4);
+        r.added_by_material.assign(n, 1);
+        r.removed_by_material.assign(n, 2);
         const StepTable table(m);
         const std::string header = table.header(), row = table.row(r);
         EXPECT_EQ(std::count(header.begin(), header.end(), ','),
                   std::count(row.begin(), row.end(), ','))
             << header << "\n"
             << row;
-        EXPECT_EQ(table.columns().size(), 23 + static_cast<std::size_t>(m.size()));
+        EXPECT_EQ(table.columns().size(), 23 + 7 * n);
     }
 }
 
