@@ -72,7 +72,12 @@ void run(int threads, int steps, real h, real pressure_tolerance, int materials)
     solve::FractionalStepParams params = sim::fractional_step_params(spec);
     if (pressure_tolerance > 0) params.pressure.relative_tolerance = pressure_tolerance;
     solve::FractionalStep scheme(params, spec.materials, spec.walls);
-    const mesh::AddRemoveParams ar{h, spec.numerics.r_min, spec.numerics.r_max, {}};
+    const mesh::AddRemoveParams ar{h,
+                                   spec.numerics.r_min,
+                                   spec.numerics.r_max,
+                                   spec.numerics.r_min_surface,
+                                   spec.numerics.node_budget,
+                                   {}};
     scheme.initial_pressure(cloud, mesher.remesh(cloud, solids));
 
     double mesh_s = 0, assembly_s = 0, solve_s = 0, other_s = 0, node_steps = 0;

@@ -1,21 +1,24 @@
 #!/usr/bin/env bash
 # The volume ledger (docs/solver.md, "The volume ledger") of the cases the volume figures are
 # measured on: runs each and prints one markdown row per material from its summary.json.
-# Usage: scripts/volume-table.sh FRANA OUT_DIR [--without-controls] [--threads N] [CASE ...]
+# Usage: scripts/volume-table.sh FRANA OUT_DIR [--without-controls] [--numerics 'KEY = VALUE']...
+#                                [--threads N] [CASE ...]
 #   CASE: dambreak chute45 chute45_paper gravel sand slope40 slope60 reservoir impulse vajont
 #         frank cougar (default: all but chute45_paper)
 #   --without-controls   run each case with volume_control = false and volume_relaxation = 0
-#                        (a copy of its case file beside it, removed afterwards)
+#   --numerics 'K = V'   add the line to each case's [numerics] (a key the case does not set)
+#   (both run a copy of the case file beside it, removed afterwards)
 set -euo pipefail
-usage() { echo "usage: scripts/volume-table.sh FRANA OUT_DIR [--without-controls] [--threads N] [CASE ...]" >&2; exit 2; }
+usage() { echo "usage: scripts/volume-table.sh FRANA OUT_DIR [--without-controls] [--numerics 'KEY = VALUE']... [--threads N] [CASE ...]" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 frana=$(realpath "$1") out=$(realpath -m "$2")
 shift 2
-controls=keep threads=2 cases=()
+controls=keep threads=2 cases=() extra=()
 while [ $# -gt 0 ]; do
   case $1 in
     --without-controls) controls=off ;;
     --threads) threads=$2; shift ;;
+    --numerics) extra+=("$2"); shift ;;
     -*) usage ;;
     *) cases+=("$1") ;;
   esac
@@ -50,11 +53,18 @@ echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for c in "${cases[@]}"; do
   read -r file resolution end gis <<< "$(spec "$c")"
   toml=$root/cases/$file
-  if [ $controls = off ]; then
-    variant=${toml%.toml}.without-controls.toml
-    sed -E -e 's/^volume_control *=.*/volume_control = false/' \
-           -e 's/^volume_relaxation *=.*/volume_relaxation = 0/' "$toml" > "$variant"
+  variant=
+  if [ $controls = off ] || [ ${#extra[@]} -gt 0 ]; then
+    variant=${toml%.toml}.variant.toml
+    cp "$toml" "$variant"
     trap 'rm -f "$variant"' EXIT
+    if [ $controls = off ]; then
+      sed -i -E -e 's/^volume_control *=.*/volume_control = false/' \
+                -e 's/^volume_relaxation *=.*/volume_relaxation = 0/' "$variant"
+    fi
+    for line in "${extra[@]}"; do
+      sed -i "/^\[numerics\]/a $line" "$variant"
+    done
     toml=$variant
   fi
   run_out=$out/$c
@@ -67,7 +77,7 @@ for c in "${cases[@]}"; do
   status=0
   "$frana" run "$toml" "${args[@]}" -o "$run_out" --threads "$threads" --quiet > "$out/$c.log" 2>&1 || status=$?
   wall=$(($(date +%s) - start))
-  [ $controls = off ] && rm -f "$variant"
+  [ -n "$variant" ] && rm -f "$variant"
   if [ ! -f "$run_out/summary.json" ]; then
     echo "| $c | (no summary.json: exit $status, see $out/$c.log) | | | | | | | | | $wall |"
     continue

@@ -47,6 +47,8 @@ model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
                   "sliver_fraction",
                   "r_min",
                   "r_max",
+                  "r_min_surface",
+                  "node_budget",
                   "volume_control",
                   "tessellation_margin",
                   "stabilisation",
@@ -77,6 +79,10 @@ model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
     t.read("sliver_fraction", {.lo = 0, .hi = 0.5, .hi_open = true}, num.sliver_fraction);
     t.read("r_min", {.lo = 0, .hi = 1, .lo_open = true, .hi_open = true}, num.r_min);
     t.read("r_max", {.lo = 1, .lo_open = true}, num.r_max);
+    num.r_min_surface = num.r_min;
+    t.read("r_min_surface", {.lo = 0, .hi = 1, .lo_open = true, .hi_open = true},
+           num.r_min_surface);
+    t.read("node_budget", num.node_budget);
     t.read("volume_control", num.volume_control);
     t.read("tessellation_margin", {.lo = 1}, num.tessellation_margin);
     t.read("advected_alpha", non_negative, num.advected_alpha);
@@ -89,6 +95,10 @@ model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
         t.fail("volume_relaxation", fmt::format("{} is below one step", num.volume_relaxation),
                "0 (off) or a number of steps >= 1");
     t.read("surface_release", {.lo = 1}, num.surface_release);
+    if (num.r_min_surface > num.r_min)
+        t.fail("r_min_surface",
+               fmt::format("{} is above numerics.r_min = {}", num.r_min_surface, num.r_min),
+               "a number in (0, numerics.r_min]");
     if (num.r_max <= num.r_min)
         t.fail("r_max", fmt::format("{} is not above numerics.r_min = {}", num.r_max, num.r_min),
                "a number > numerics.r_min");

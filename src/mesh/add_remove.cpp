@@ -13,6 +13,18 @@ std::vector<char> nodes_too_close(const model::ParticleCloud& cloud, const TetMe
                                   const AddRemoveParams& p) {
     const auto x = cloud.position();
     const real limit2 = (p.r_min * p.spacing) * (p.r_min * p.spacing);
+    const real r_surface = std::min(p.r_min_surface, p.r_min) * p.spacing;
+    const real surface_limit2 = r_surface * r_surface;
+    const auto surface = [&](index_t v) { return cloud.has(v, model::NodeFlag::free_surface); };
+    // Free-surface nodes with an interior moving node in a kept tet around them: the others are
+    // in a sheet at most two layers thick, and stay.
+    std::vector<char> backed(static_cast<std::size_t>(cloud.size()), 0);
+    for (index_t e : mesh.kept) {
+        const Tet& t = mesh.tets[e];
+        if (std::any_of(t.begin(), t.end(),
+                        [&](index_t v) { return !cloud.is_fixed(v) && !surface(v); }))
+            for (index_t v : t) backed[v] = 1;
+    }
     std::vector<char> remove(static_cast<std::size_t>(cloud.size()), 0);
     const auto loses = [&](index_t a, index_t b) {
         // Which of a, b to remove; invalid if neither may go.
@@ -29,9 +41,13 @@ std::vector<char> nodes_too_close(const model::ParticleCloud& cloud, const TetMe
         for (const auto& edge : tet_edges) {
             const index_t a = t[edge[0]], b = t[edge[1]];
             if (remove[a] || remove[b]) continue;
-            if ((x[a] - x[b]).squaredNorm() >= limit2) continue;
+            const real d2 = (x[a] - x[b]).squaredNorm();
+            if (d2 >= limit2) continue;
             const index_t victim = loses(a, b);
-            if (victim != invalid_index) remove[victim] = 1;
+            if (victim == invalid_index) continue;
+            if (surface(victim) && (d2 >= surface_limit2 || (p.node_budget && !backed[victim])))
+                continue;
+            remove[victim] = 1;
         }
     return remove;
 }
@@ -142,7 +158,6 @@ AddRemoveCounts add_remove_particles(model::ParticleCloud& cloud, const TetMesh&
                                      const model::Solids& solids, const AddRemoveParams& p) {
     // Both decisions read the cloud as tessellated, before either changes it.
     const std::vector<char> remove = nodes_too_close(cloud, mesh, p);
-    const std::vector<model::NodeInit> add = nodes_to_add(cloud, mesh, solids, p);
     AddRemoveCounts counts;
     counts.removed = static_cast<index_t>(std::count(remove.begin(), remove.end(), 1));
     const auto tally = [](std::vector<index_t>& by_material, index_t m) {
@@ -154,6 +169,14 @@ AddRemoveCounts add_remove_particles(model::ParticleCloud& cloud, const TetMesh&
     const auto mat = cloud.material();
     for (index_t i = 0; i < cloud.size(); ++i)
         if (remove[static_cast<std::size_t>(i)]) tally(counts.removed_by_material, mat[i]);
+    AddRemoveParams with_budget = p;
+    if (p.node_budget) {
+        std::vector<index_t>& quota = with_budget.surface_quota;
+        quota.resize(std::max(quota.size(), counts.removed_by_material.size()), 0);
+        for (std::size_t m = 0; m < counts.removed_by_material.size(); ++m)
+            quota[m] += counts.removed_by_material[m];
+    }
+    const std::vector<model::NodeInit> add = nodes_to_add(cloud, mesh, solids, with_budget);
     for (const auto& node : add) tally(counts.added_by_material, node.material);
     if (counts.removed > 0) counts.new_index = cloud.remove(remove);
     for (const auto& node : add) cloud.add(node);

@@ -14,8 +14,16 @@ struct AddRemoveParams {
     real spacing = 0; ///< target node spacing h (the case's), m
     real r_min = 0.4; ///< remove a moving node closer than r_min h to another node
     real r_max = 2.0; ///< add a node in a kept tet with an edge longer than r_max h
+    /// A free-surface node goes only when closer than r_min_surface h (<= r_min): the outline
+    /// of the body is what the alpha shape keeps, and a surface node removed takes its tets.
+    real r_min_surface = 0.4;
+    /// Re-add, per material, as many nodes as were removed, in its stretched tets on the free
+    /// surface (those the refinement of the interior leaves alone), and remove no node of a
+    /// sheet two layers thick or less: the node count of a thinning sheet then does not fall.
+    bool node_budget = false;
     /// Per material id: how many nodes may be added in tets with a free-surface node (empty:
-    /// none). The volume control of the simulation sets it from each material's volume deficit.
+    /// none), on top of the node budget. The volume control of the simulation sets it from each
+    /// material's volume deficit.
     std::vector<index_t> surface_quota;
 };
 
@@ -31,7 +39,10 @@ struct AddRemoveCounts {
 
 /// Marks moving nodes to remove: for every Delaunay edge shorter than r_min h, one moving end.
 /// A moving node next to a fixed (wall/basal) node goes; of two moving nodes, the one not on
-/// the free surface goes (the outline is kept), else the one with the higher index.
+/// the free surface goes (the outline is kept), else the one with the higher index. A node on
+/// the free surface goes only if the edge is also shorter than r_min_surface h; with the node
+/// budget, never if no kept tet around it has an interior moving node (a sheet two layers thick
+/// or less: every node of it is on its surface, and each one removed thins it).
 [[nodiscard]] std::vector<char> nodes_too_close(const model::ParticleCloud& cloud,
                                                 const TetMesh& mesh, const AddRemoveParams& p);
 
@@ -67,7 +78,8 @@ struct MissingVolume {
                                                  std::span<const real> volumes,
                                                  std::span<const real> reference);
 
-/// Applies both to the cloud. The mesh no longer matches the cloud afterwards: re-tessellate.
+/// Applies both to the cloud; with the node budget, each material's free-surface quota is raised
+/// by the nodes of it removed. The mesh no longer matches the cloud afterwards: re-tessellate.
 AddRemoveCounts add_remove_particles(model::ParticleCloud& cloud, const TetMesh& mesh,
                                      const model::Solids& solids, const AddRemoveParams& p);
 

@@ -66,6 +66,13 @@ struct NumericsSpec {
     real sliver_fraction = 1e-3; ///< drop tets with volume < this * mean tet volume
     real r_min = 0.4;            ///< remove a node closer than r_min h to another node
     real r_max = 2.0;            ///< add a node in kept tets with an edge longer than r_max h
+    /// Remove a free-surface node only when closer than r_min_surface h to another (<= r_min;
+    /// r_min when not given).
+    real r_min_surface = 0.4;
+    /// Re-add per material as many nodes as were removed, in its stretched free-surface tets,
+    /// and remove none of a sheet two layers thick (mesh::AddRemoveParams::node_budget;
+    /// docs/solver.md, "The node budget").
+    bool node_budget = false;
     /// Refine tets on the free surface where a material's mesh volume falls short of its
     /// volume at t = 0 (docs/solver.md, "Volume control"). Off by default until its
     /// effect on the Lobovsky surge is understood.

@@ -54,10 +54,9 @@ Simulation::Simulation(model::CaseSpec spec, model::ParticleCloud cloud, model::
                        mesh::Mesher mesher, RunOptions options)
     : spec_(std::move(spec)), cloud_(std::move(cloud)), solids_(std::move(solids)),
       mesher_(std::move(mesher)), options_(std::move(options)),
-      end_(options_.end_time.value_or(spec_.time.end)), add_remove_{spec_.numerics.spacing,
-                                                                    spec_.numerics.r_min,
-                                                                    spec_.numerics.r_max,
-                                                                    {}},
+      end_(options_.end_time.value_or(spec_.time.end)),
+      add_remove_{spec_.numerics.spacing,       spec_.numerics.r_min,       spec_.numerics.r_max,
+                  spec_.numerics.r_min_surface, spec_.numerics.node_budget, {}},
       progress_(options_.progress, options_.progress_terminal) {
     if (spec_.numerics.scheme == "monolithic")
         throw_input_error(spec_.file.string(), "numerics.scheme", "\"monolithic\" is not available",

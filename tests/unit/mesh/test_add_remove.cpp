@@ -25,6 +25,15 @@ fm::AddRemoveParams params() {
     return p;
 }
 
+/// With the free-surface removal distance and the node budget of a case that sets
+/// numerics.r_min_surface = 0.3 and numerics.node_budget = true.
+fm::AddRemoveParams conservative() {
+    fm::AddRemoveParams p = params();
+    p.r_min_surface = 0.3;
+    p.node_budget = true;
+    return p;
+}
+
 /// Nodes of the slab 0.3 < x < 0.7 at least `margin` inside the cube.
 bool in_middle_slab(const Vec3& p, real margin = h / 2) {
     return p.x() > 0.3 && p.x() < 0.7 && (p.array() > margin).all() &&
@@ -126,15 +135,116 @@ TEST(AddRemove, NewNodeInterpolatesVelocityAndPressure) {
 
 TEST(AddRemove, NodeTooCloseToAWallNodeIsRemovedNotTheWallNode) {
     auto cloud = ft::cube_cloud(L, h);
+    index_t inner = 0;
+    for (index_t i = 0; i < cloud.size(); ++i)
+        if ((cloud.position()[i] - Vec3(0.5, 0.5, 0.5)).norm() <
+            (cloud.position()[inner] - Vec3(0.5, 0.5, 0.5)).norm())
+            inner = i;
     fmo::NodeInit w;
-    w.position = cloud.position()[0] + Vec3(0.2 * h, 0.2 * h, -0.1 * h);
+    w.position = cloud.position()[inner] + Vec3(0.2 * h, 0.2 * h, -0.1 * h);
     w.flags = fmo::NodeFlag::wall;
     const index_t wall = cloud.add(w);
     fm::Mesher mesher(ft::mesher_params(h));
     const auto remove = fm::nodes_too_close(cloud, mesher.remesh(cloud, fmo::Solids{}), params());
     EXPECT_EQ(remove[wall], 0);
-    EXPECT_EQ(remove[0], 1);
+    EXPECT_EQ(remove[inner], 1);
     EXPECT_EQ(std::count(remove.begin(), remove.end(), 1), 1);
+}
+
+TEST(AddRemove, ThinSheetLosesNoNodeToRemoval) {
+    // A sheet two layers thick: every node is on its surface with no interior node beside it.
+    // Crowding nodes 0.2 h from some of its nodes are within r_min_surface h, and still none of
+    // the sheet's nodes goes. The same crowding in the middle layer of a three-layer sheet
+    // (interior nodes) is thinned.
+    fmo::ParticleCloud two;
+    for (index_t i = 0; i < ft::sheet_cloud(8, h).size(); ++i) {
+        const Vec3 x = ft::sheet_cloud(8, h).position()[i];
+        if (x.z() > 1.5 * h) continue;
+        fmo::NodeInit n;
+        n.position = x;
+        n.material = 0;
+        two.add(n);
+    }
+    const index_t n_two = two.size();
+    for (index_t i = 0; i < n_two; i += 7) {
+        fmo::NodeInit n;
+        n.position = two.position()[i] + Vec3(0.2 * h, 0, 0);
+        n.material = 0;
+        two.add(n);
+    }
+    fm::Mesher mesher(ft::mesher_params(h));
+    const auto remove = fm::nodes_too_close(two, mesher.remesh(two, fmo::Solids{}), conservative());
+    EXPECT_EQ(std::count(remove.begin(), remove.end(), 1), 0);
+
+    auto three = ft::sheet_cloud(8, h);
+    const index_t n_three = three.size();
+    index_t crowded = 0;
+    for (index_t i = 0; i < n_three; ++i) {
+        const Vec3 x = three.position()[i];
+        if (std::abs(x.z() - h) > 0.2 * h || x.x() < 3 * h || x.x() > 5 * h || x.y() < 3 * h ||
+            x.y() > 5 * h)
+            continue;
+        fmo::NodeInit n;
+        n.position = x + Vec3(0.2 * h, 0, 0);
+        n.material = 0;
+        three.add(n);
+        ++crowded;
+    }
+    ASSERT_GT(crowded, 0);
+    const auto thinned =
+        fm::nodes_too_close(three, mesher.remesh(three, fmo::Solids{}), conservative());
+    EXPECT_EQ(std::count(thinned.begin(), thinned.end(), 1), crowded);
+
+    // Its top layer is on the surface, backed by the middle layer: a node crowded at 0.35 h
+    // (within r_min h) stays, one at 0.25 h (within r_min_surface h) goes.
+    for (const real d : {0.35 * h, 0.25 * h}) {
+        auto top = ft::sheet_cloud(8, h);
+        index_t middle = 0;
+        for (index_t i = 0; i < top.size(); ++i)
+            if ((top.position()[i] - Vec3(4 * h, 4 * h, 2 * h)).norm() <
+                (top.position()[middle] - Vec3(4 * h, 4 * h, 2 * h)).norm())
+                middle = i;
+        fmo::NodeInit n;
+        n.position = top.position()[middle] + Vec3(d, 0, 0);
+        n.material = 0;
+        const index_t extra = top.add(n);
+        const auto r = fm::nodes_too_close(top, mesher.remesh(top, fmo::Solids{}), conservative());
+        ASSERT_TRUE(top.has(middle, fmo::NodeFlag::free_surface));
+        EXPECT_EQ(r[middle] + r[extra], d < 0.3 * h ? 1 : 0) << d / h;
+    }
+}
+
+TEST(AddRemove, NodeBudgetReaddsTheRemovedNodesInStretchedSurfaceTets) {
+    // A three-layer sheet stretched 1.5 times in its plane: every tet has a free-surface node,
+    // so the refinement of the interior adds nothing. Crowding nodes in its middle layer are
+    // removed; with the node budget as many are added in its stretched tets, without it none.
+    auto cloud = ft::sheet_cloud(8, h);
+    const index_t n0 = cloud.size();
+    for (index_t i = 0; i < n0; ++i) {
+        cloud.position()[i].x() *= 1.5;
+        cloud.position()[i].y() *= 1.5;
+    }
+    for (index_t i = 0; i < n0; ++i) {
+        const Vec3 x = cloud.position()[i];
+        if (std::abs(x.z() - h) > 0.2 * h || x.x() < 4 * h || x.x() > 8 * h || x.y() < 4 * h ||
+            x.y() > 8 * h)
+            continue;
+        fmo::NodeInit n;
+        n.position = x + Vec3(0.2 * h, 0, 0);
+        n.material = 0;
+        cloud.add(n);
+    }
+    for (const bool budget : {false, true}) {
+        auto c = cloud;
+        fm::Mesher mesher(ft::mesher_params(h, 2.5));
+        auto p = conservative();
+        p.node_budget = budget;
+        const auto counts =
+            fm::add_remove_particles(c, mesher.remesh(c, fmo::Solids{}), fmo::Solids{}, p);
+        ASSERT_GT(counts.removed, 0);
+        EXPECT_EQ(counts.added, budget ? counts.removed : 0) << "budget " << budget;
+        EXPECT_EQ(counts.removed_by_material, std::vector<index_t>{counts.removed});
+    }
 }
 
 TEST(AddRemove, SurfaceQuotaIsTheMissingVolumeInWholeNodes) {
