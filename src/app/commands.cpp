@@ -339,11 +339,23 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
         const real v1 = r.volume_end[static_cast<std::size_t>(k)];
         fmt::print("  {:<12} volume {:.6g} -> {:.6g} m3 ({:+.3f} %)", spec.materials[k].name, v0,
                    v1, v0 > 0 ? 100 * (v1 / v0 - 1) : 0.0);
-        const real gone = r.outflow[static_cast<std::size_t>(k)];
+        const auto u = static_cast<std::size_t>(k);
+        const real gone = r.outflow[u];
         if (gone > 0)
             fmt::print(", {:.6g} m3 left the area ({:+.3f} % with it)", gone,
                        v0 > 0 ? 100 * ((v1 + gone) / v0 - 1) : 0.0);
         fmt::print("\n");
+        // Where it went (sim/volume_ledger.hpp): the parts of the change of kept + flying +
+        // outflow.
+        if (u < r.ledger.start().size() && r.ledger.start()[u] > 0) {
+            const real start = r.ledger.start()[u];
+            const real flying = u < r.flying_end.size() ? r.flying_end[u] : 0;
+            fmt::print("  {:<12} ledger {:+.3f} %: solver {:+.3f} %, remesh {:+.3f} %, flying "
+                       "{:.3f} %\n",
+                       "", 100 * (r.ledger.total()[u] / start - 1),
+                       100 * r.ledger.solver()[u] / start, 100 * r.ledger.remesh()[u] / start,
+                       100 * flying / start);
+        }
     }
     for (const auto& w : r.warnings) fmt::print("  warning: {}\n", w);
     fmt::print("  outputs in {}\n", out.string());
