@@ -34,6 +34,24 @@ fm::AddRemoveParams conservative() {
     return p;
 }
 
+/// Adds a node 0.2 h along x from each node of the sheet's middle layer (z = h) with lo <= x, y
+/// <= hi; returns how many.
+index_t crowd_middle_layer(fmo::ParticleCloud& cloud, real lo, real hi) {
+    const index_t n = cloud.size();
+    index_t added = 0;
+    for (index_t i = 0; i < n; ++i) {
+        const Vec3 x = cloud.position()[i];
+        if (std::abs(x.z() - h) > 0.2 * h || x.x() < lo || x.x() > hi || x.y() < lo || x.y() > hi)
+            continue;
+        fmo::NodeInit node;
+        node.position = x + Vec3(0.2 * h, 0, 0);
+        node.material = 0;
+        cloud.add(node);
+        ++added;
+    }
+    return added;
+}
+
 /// Nodes of the slab 0.3 < x < 0.7 at least `margin` inside the cube.
 bool in_middle_slab(const Vec3& p, real margin = h / 2) {
     return p.x() > 0.3 && p.x() < 0.7 && (p.array() > margin).all() &&
@@ -177,19 +195,7 @@ TEST(AddRemove, ThinSheetLosesNoNodeToRemoval) {
     EXPECT_EQ(std::count(remove.begin(), remove.end(), 1), 0);
 
     auto three = ft::sheet_cloud(8, h);
-    const index_t n_three = three.size();
-    index_t crowded = 0;
-    for (index_t i = 0; i < n_three; ++i) {
-        const Vec3 x = three.position()[i];
-        if (std::abs(x.z() - h) > 0.2 * h || x.x() < 3 * h || x.x() > 5 * h || x.y() < 3 * h ||
-            x.y() > 5 * h)
-            continue;
-        fmo::NodeInit n;
-        n.position = x + Vec3(0.2 * h, 0, 0);
-        n.material = 0;
-        three.add(n);
-        ++crowded;
-    }
+    const index_t crowded = crowd_middle_layer(three, 3 * h, 5 * h);
     ASSERT_GT(crowded, 0);
     const auto thinned =
         fm::nodes_too_close(three, mesher.remesh(three, fmo::Solids{}), conservative());
@@ -224,16 +230,7 @@ TEST(AddRemove, NodeBudgetReaddsTheRemovedNodesInStretchedSurfaceTets) {
         cloud.position()[i].x() *= 1.5;
         cloud.position()[i].y() *= 1.5;
     }
-    for (index_t i = 0; i < n0; ++i) {
-        const Vec3 x = cloud.position()[i];
-        if (std::abs(x.z() - h) > 0.2 * h || x.x() < 4 * h || x.x() > 8 * h || x.y() < 4 * h ||
-            x.y() > 8 * h)
-            continue;
-        fmo::NodeInit n;
-        n.position = x + Vec3(0.2 * h, 0, 0);
-        n.material = 0;
-        cloud.add(n);
-    }
+    ASSERT_GT(crowd_middle_layer(cloud, 4 * h, 8 * h), 0);
     for (const bool budget : {false, true}) {
         auto c = cloud;
         fm::Mesher mesher(ft::mesher_params(h, 2.5));
