@@ -55,7 +55,7 @@ for c in "${cases[@]}"; do
   toml=$root/cases/$file
   variant=
   if [ $controls = off ] || [ ${#extra[@]} -gt 0 ]; then
-    variant=${toml%.toml}.variant.toml
+    variant=${toml%.toml}.$$.variant.toml
     cp "$toml" "$variant"
     trap 'rm -f "$variant"' EXIT
     if [ $controls = off ]; then
