@@ -55,7 +55,8 @@ model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
                   "extrapolate",
                   "advected_alpha",
                   "volume_relaxation",
-                  "surface_release"});
+                  "surface_release",
+                  "free_surface"});
     model::NumericsSpec num;
     // Left at 0 when absent: [gis] or [resolution] may give it (settled in read_case).
     t.read("spacing", positive, num.spacing);
@@ -95,6 +96,8 @@ model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
         t.fail("volume_relaxation", fmt::format("{} is below one step", num.volume_relaxation),
                "0 (off) or a number of steps >= 1");
     t.read("surface_release", {.lo = 1}, num.surface_release);
+    if (const auto* n = t.get("free_surface"))
+        num.free_surface = t.reader().choice(*n, t.key("free_surface"), {"strong", "weak"});
     if (num.r_min_surface > num.r_min)
         t.fail("r_min_surface",
                fmt::format("{} is above numerics.r_min = {}", num.r_min_surface, num.r_min),

@@ -34,6 +34,8 @@ struct TetMesh {
     /// For each boundary face: 1 if it faces air (the free surface), 0 if it faces a solid
     /// (a wall or the sliding surface: a dropped fixed-only or in-solid tet).
     std::vector<char> free_surface_face;
+    /// For each boundary face: the position in `kept` of the tet it is a face of.
+    std::vector<index_t> boundary_face_element;
     /// Length scale of the alpha shape: the mean over tessellated nodes of the shortest edge.
     real h = 0;
     /// Tets kept although too large for the alpha test, because they lie in the last step's

@@ -48,7 +48,9 @@ void find_boundary_faces(TetMesh& mesh, std::span<const model::Flags> flags) {
     }
     mesh.boundary_faces.clear();
     mesh.free_surface_face.clear();
-    for (index_t e : mesh.kept) {
+    mesh.boundary_face_element.clear();
+    for (std::size_t k = 0; k < mesh.kept.size(); ++k) {
+        const index_t e = mesh.kept[k];
         const Tet& t = mesh.tets[e];
         for (int i = 0; i < 4; ++i) {
             const index_t nb = mesh.neighbours[e][i];
@@ -61,6 +63,7 @@ void find_boundary_faces(TetMesh& mesh, std::span<const model::Flags> flags) {
                                 !model::is_fixed(flags[face[2]]);
             mesh.boundary_faces.push_back(face);
             mesh.free_surface_face.push_back(s == air && moving ? 1 : 0);
+            mesh.boundary_face_element.push_back(static_cast<index_t>(k));
         }
     }
 }

@@ -90,6 +90,9 @@ struct NumericsSpec {
     /// step takes 1/surface_release of what is left (FractionalStep; docs/solver.md,
     /// "The pressure solve's stopping test"); 1 = at once.
     real surface_release = 2;
+    /// The free surface's condition in the pressure equation: "strong" (p = 0 rows) or "weak"
+    /// (the Robin faces of solve/weak_surface.hpp; docs/solver.md, "The weak free surface").
+    std::string free_surface = "strong";
     real tessellation_margin = 3; ///< fixed nodes farther than this many h from the moving
                                   ///< nodes' box are not tessellated (seed 7.1)
 };

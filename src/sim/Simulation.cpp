@@ -47,6 +47,7 @@ solve::FractionalStepParams fractional_step_params(const model::CaseSpec& spec) 
     p.incremental = spec.numerics.scheme != "fractional_step_seed";
     p.stabilisation = spec.numerics.stabilisation;
     p.surface_release = spec.numerics.surface_release;
+    p.weak_free_surface = spec.numerics.free_surface == "weak";
     return p;
 }
 

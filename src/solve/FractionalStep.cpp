@@ -44,7 +44,8 @@ FractionalStep::FractionalStep(FractionalStepParams params, const model::Materia
       slip_(model::basal_slip_table(surfaces, materials)),
       stabilised_(params_.incremental && params_.stabilisation > 0), eulerian_(walls_, slip_),
       momentum_(params_.solver),
-      pressure_(params_.pressure_solver.empty() ? params_.solver : params_.pressure_solver) {}
+      pressure_(params_.pressure_solver.empty() ? params_.solver : params_.pressure_solver,
+                params_.weak_free_surface) {}
 
 SolveReport FractionalStep::initial_pressure(model::ParticleCloud& cloud,
                                              const mesh::TetMesh& mesh) {
@@ -117,7 +118,9 @@ void FractionalStep::prepare_iterations(const model::ParticleCloud& cloud,
     // Non-incremental (seed 4.50-4.52): the predictor sees no pressure and the pressure is
     // solved afresh. The incremental form keeps p^n in the predictor.
     parallel_for(n, [&](index_t eq) { s.p_old[eq] = params_.incremental ? s.p[eq] : 0.0; });
-    report.pinned_pressures = constraints_.impose(s, params_.surface_release);
+    report.pinned_pressures =
+        constraints_.impose(s, params_.surface_release, params_.weak_free_surface);
+    pressure_.prepare_surface(mesh, cloud, s);
     elements_.prepare(cloud, mesh, s, materials_);
     source_.spread(cloud, s, elements_, dilatation);
 }
@@ -144,7 +147,7 @@ bool FractionalStep::iterate(const model::ParticleCloud& cloud, int it, StepRepo
     report.solve_seconds += clock.seconds();
 
     clock.restart();
-    correction_.apply(s, elements_, eulerian_);
+    correction_.apply(s, elements_, eulerian_, params_.weak_free_surface);
     report.assembly_seconds += clock.seconds();
 
     const auto [vn2, diff2] = squared_norms(s.v_new, s.v_iter);

@@ -6,7 +6,8 @@
 //   solve/StepState.hpp             the per-equation arrays the phases share
 //   solve/EulerianNodes.hpp         basal and free-slip wall nodes: slip blocks, transport, caps
 //   solve/new_nodes.hpp             pressure and velocity of the nodes joining the flow
-//   solve/PressureConstraints.hpp   the pressure's free-surface condition and pins
+//   solve/PressureConstraints.hpp   the pressure's strong free-surface condition and pins
+//   solve/weak_surface.hpp          the weak free-surface condition (Robin faces)
 //   solve/element_state.hpp         per element: geometry, viscosity (rheologies), tau
 //   solve/volume_source.hpp         the volume-relaxation source of the continuity equation
 //   solve/assembly.hpp              the rows pass: momentum and pressure matrices, loads
@@ -68,6 +69,10 @@ struct FractionalStepParams {
     /// nodes around it (the impulse wave's surface turned rough, a sheet ran ahead of its
     /// crest at 5 m/s; docs/solver.md).
     real surface_release = 2.0;
+    /// The free surface's condition in the pressure equation: the weak one
+    /// (solve/weak_surface.hpp), which keeps the surface nodes' continuity rows, or the strong
+    /// p = 0 rows (with surface_release).
+    bool weak_free_surface = false;
     SolveControls momentum{1e-8, 5000};
     /// 1e-4 of the right-hand side (the divergence of the predicted velocity), from dp = 0:
     /// the Koshizuka-Oka dam break at h = L/25 has the pressure of the 1e-8 solve at the

@@ -7,18 +7,24 @@
 
 namespace frana::solve {
 
-index_t PressureConstraints::impose(const StepState& state, real surface_release) {
+index_t PressureConstraints::impose(const StepState& state, real surface_release,
+                                    bool weak_surface) {
     const index_t n = state.size();
     increment_.resize(static_cast<std::size_t>(n));
-    parallel_for(n, [&](index_t eq) { increment_[eq] = -state.p_old[eq] / surface_release; });
-    return pin_floating_groups(state);
+    parallel_for(n, [&](index_t eq) {
+        increment_[eq] = weak_surface ? 0.0 : -state.p_old[eq] / surface_release;
+    });
+    return pin_floating_groups(state, weak_surface);
 }
 
-index_t PressureConstraints::pin_floating_groups(const StepState& state) {
+index_t PressureConstraints::pin_floating_groups(const StepState& state, bool weak_surface) {
     const index_t n = state.size();
     const std::vector<char>& free_surface = state.free_surface;
     const fem::P1Pattern& pattern = state.pattern;
-    known_.assign(free_surface.begin(), free_surface.end());
+    if (weak_surface)
+        known_.assign(static_cast<std::size_t>(n), 0);
+    else
+        known_.assign(free_surface.begin(), free_surface.end());
     // Components of the solved rows, joined through the elements; one that no element joins to
     // a free-surface node has a pressure the equation fixes only up to a constant.
     std::vector<index_t> parent(static_cast<std::size_t>(n));

@@ -1,6 +1,7 @@
 #pragma once
 // The rows of the pressure system whose increment is known, not solved for:
-// - the free surface, p = 0 (docs/design.md section 4): the increment takes a free-surface
+// - the free surface, p = 0 (docs/design.md section 4), unless its condition is the weak one
+//   (solve/weak_surface.hpp): the increment takes a free-surface
 //   node's p^n to zero, 1/surface_release of the way per step. A node that the alpha shape
 //   puts on the surface from inside the flow carries kPa there; zeroed at once, the solved
 //   pressure kicks the nodes around it (docs/solver.md, "Surface release");
@@ -18,8 +19,9 @@ namespace frana::solve {
 class PressureConstraints {
 public:
     /// The known rows of the step from state.free_surface, state.p_old and the pattern;
-    /// returns how many floating groups were pinned.
-    index_t impose(const StepState& state, real surface_release);
+    /// returns how many floating groups were pinned. With `weak_surface` the free-surface rows
+    /// are solved (solve/weak_surface.hpp) and only the pins are known.
+    index_t impose(const StepState& state, real surface_release, bool weak_surface);
 
     /// True if row eq's increment is known.
     [[nodiscard]] bool known(index_t eq) const { return known_[eq] != 0; }
@@ -31,7 +33,7 @@ public:
 
 private:
     /// The pins of the floating groups (pins known_ and increment_ rows); returns the count.
-    index_t pin_floating_groups(const StepState& state);
+    index_t pin_floating_groups(const StepState& state, bool weak_surface);
 
     std::vector<char> known_;
     Field increment_;

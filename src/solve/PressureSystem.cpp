@@ -13,10 +13,20 @@ void mark_solved(model::ParticleCloud& cloud) {
     });
 }
 
-PressureSystem::PressureSystem(const std::string& solver) : solver_(make_linear_solver(solver)) {}
+PressureSystem::PressureSystem(const std::string& solver, bool weak_surface)
+    : solver_(make_linear_solver(solver)), weak_(weak_surface) {}
 
-void PressureSystem::finish_row(index_t eq, const PressureConstraints& constraints) {
+void PressureSystem::finish_row(index_t eq, const PressureConstraints& constraints,
+                                const StepState& state, const ElementStates& elements) {
     lift_[eq] = 0;
+    if (weak_ && surface_.on_surface(eq)) {
+        // The Robin term acts on p = p^n + dp: its part at p^n goes to the right-hand side.
+        const real dt = state.dt;
+        lift_[eq] = -surface_.add_row(matrix_, eq, state.p_old, [&](index_t k) {
+            const TetState& e = elements.tet(k);
+            return 1.0 / e.rho + e.tau / dt;
+        });
+    }
     constraints.apply_row(matrix_, eq, lift_);
 }
 
@@ -144,9 +154,17 @@ SolveReport PressureSystem::hydrostatic(model::ParticleCloud& cloud, const mesh:
     state.pattern.assemble_vector(
         rhs, [&](index_t k) -> fem::Vec4 { return fem::gradient_load(geometry[k], gravity); },
         vec_buffer_);
-    std::vector<char> surface(rhs.size());
-    for (index_t eq = 0; eq < n; ++eq)
-        surface[eq] = cloud.has(state.dofs.node(eq), model::NodeFlag::free_surface);
+    std::vector<char> surface(rhs.size(), 0);
+    if (weak_) {
+        surface_.prepare(mesh, cloud, state);
+        parallel_for(n, [&](index_t eq) {
+            if (surface_.on_surface(eq))
+                (void)surface_.add_row(matrix_, eq, p, [&](index_t k) { return 1.0 / rho[k]; });
+        });
+    } else {
+        for (index_t eq = 0; eq < n; ++eq)
+            surface[eq] = cloud.has(state.dofs.node(eq), model::NodeFlag::free_surface);
+    }
     fem::apply_dirichlet(matrix_, rhs, surface, p);
     solver_->setup(matrix_);
     const auto r = solver_->solve(rhs, p, controls);

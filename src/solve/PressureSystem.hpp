@@ -21,12 +21,21 @@
 #include "solve/StepState.hpp"
 #include "solve/element_state.hpp"
 #include "solve/volume_source.hpp"
+#include "solve/weak_surface.hpp"
 
 namespace frana::solve {
 
 class PressureSystem {
 public:
-    explicit PressureSystem(const std::string& solver);
+    /// With `weak_surface`, the free surface's condition is the weak one
+    /// (solve/weak_surface.hpp): its rows are solved, with the faces' Robin term.
+    PressureSystem(const std::string& solver, bool weak_surface);
+
+    /// The free-surface faces of the step's mesh, for the weak condition (a no-op without it).
+    void prepare_surface(const mesh::TetMesh& mesh, const model::ParticleCloud& cloud,
+                         const StepState& state) {
+        if (weak_) surface_.prepare(mesh, cloud, state);
+    }
 
     /// Sizes the right-hand side for a step of n equations.
     void begin(index_t n) {
@@ -35,10 +44,12 @@ public:
     }
     /// The matrix (1/rho + tau/dt) L, for the rows pass to fill.
     [[nodiscard]] fem::CsrMatrix& matrix() { return matrix_; }
-    /// Once row eq of the matrix is complete: the known rows' identities, and the part of the
-    /// known values in the other rows (the lift), so that the preconditioner can be set up
-    /// before the right-hand side exists.
-    void finish_row(index_t eq, const PressureConstraints& constraints);
+    /// Once row eq of the matrix is complete: the weak surface's term, the known rows'
+    /// identities, and the part of the known values in the other rows and of the surface term
+    /// at p^n (the lift), so that the preconditioner can be set up before the right-hand side
+    /// exists.
+    void finish_row(index_t eq, const PressureConstraints& constraints, const StepState& state,
+                    const ElementStates& elements);
     /// The preconditioner: a new one at the first Picard iteration, updated at the later ones.
     void prepare(int iteration);
     /// The right-hand side from v~, p^n and the elements (zero on the known rows).
@@ -52,7 +63,8 @@ public:
 
     /// Sets the pressure of the active nodes to the one that holds the fluid at rest against
     /// gravity on `mesh`: L_rho p = integral grad N . g (the weak form, whose boundary term on
-    /// the walls carries the wall's reaction), p = 0 on the free surface. Uses state.dofs and
+    /// the walls carries the wall's reaction), p = 0 on the free surface (strongly, or weakly
+    /// with the weak surface). Uses state.dofs and
     /// state.pattern (built here).
     SolveReport hydrostatic(model::ParticleCloud& cloud, const mesh::TetMesh& mesh,
                             StepState& state, const model::MaterialTable& materials,
@@ -70,6 +82,8 @@ private:
     };
 
     std::unique_ptr<LinearSolver> solver_;
+    bool weak_ = false;
+    WeakSurface surface_;
     fem::CsrMatrix matrix_;
     Field rhs_;
     Field lift_; ///< the known rows' part of rhs_

@@ -37,7 +37,7 @@ void assemble_systems(StepState& state, const ElementStates& elements,
                          s.coupling()[i] +
                          (b == invalid_index ? s.pressure_force()[i] : -s.grad_p_old()[i]);
             momentum.fill_rows(eq, rhs, eulerian);
-            pressure.finish_row(eq, constraints);
+            pressure.finish_row(eq, constraints, state, elements);
         });
 }
 

@@ -6,7 +6,7 @@
 namespace frana::solve {
 
 void VelocityCorrection::apply(StepState& state, const ElementStates& elements,
-                               const EulerianNodes& eulerian) {
+                               const EulerianNodes& eulerian, bool gradient_at_surface) {
     const fem::P1Pattern& pattern = state.pattern;
     const real dt = state.dt;
     dp_sum_.resize(static_cast<std::size_t>(elements.size()));
@@ -25,7 +25,8 @@ void VelocityCorrection::apply(StepState& state, const ElementStates& elements,
     pattern.gather_rows(
         [&](index_t k, index_t a) -> Vec3 {
             const fem::TetGeometry& g = elements.tet(k).geometry;
-            if (eulerian.is_eulerian(pattern.tet_equations(k)[a]))
+            const index_t eq = pattern.tet_equations(k)[a];
+            if (eulerian.is_eulerian(eq) || (gradient_at_surface && state.free_surface[eq]))
                 return -fem::nodal_share(g) * dp_gradient_[k];
             return fem::divergence_transpose_row(g, dp_sum_[k], a);
         },

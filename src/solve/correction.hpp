@@ -15,7 +15,12 @@ namespace frana::solve {
 class VelocityCorrection {
 public:
     /// state.v_new from state.v_pred and state.dp.
-    void apply(StepState& state, const ElementStates& elements, const EulerianNodes& eulerian);
+    /// With `gradient_at_surface` (the weak free surface, solve/weak_surface.hpp) the
+    /// free-surface nodes take -integral N grad dp too: their dp is solved, and D^T dp would add
+    /// the push of dp on the surface's faces, which the pressure equation's Laplacian does not
+    /// see.
+    void apply(StepState& state, const ElementStates& elements, const EulerianNodes& eulerian,
+               bool gradient_at_surface);
 
 private:
     std::vector<real> dp_sum_;      ///< per tet, the sum of dp over its vertices

@@ -27,6 +27,7 @@ TankDriver::TankDriver(model::CaseSpec spec, real dt, bool incremental)
     params.dt = dt;
     params.incremental = incremental;
     params.gravity = spec_.gravity;
+    params.weak_free_surface = spec_.numerics.free_surface == "weak";
     scheme_ = std::make_unique<solve::FractionalStep>(params, spec_.materials, spec_.walls);
     start_volume_ = mesh::kept_volume_by_material(mesher_.remesh(cloud_, solids_), cloud_,
                                                   spec_.materials.size());

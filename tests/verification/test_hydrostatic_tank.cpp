@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "common/case_builder.hpp"
 #include "common/tank_driver.hpp"
@@ -26,15 +27,17 @@ struct TankRun {
 
 /// `closed`: the tank has a lid at the water's top, so no node is on a free surface and the
 /// pressure is fixed only up to a constant (solve/PressureConstraints.hpp).
-TankRun run_tank(bool incremental, real end_time, bool closed = false) {
+TankRun run_tank(bool incremental, real end_time, bool closed = false,
+                 const char* surface_condition = "strong") {
     const real h = 0.01, H = 0.1, W = 0.1, g = 9.81, rho = 1000;
-    ft::TankDriver tank(
+    fmo::CaseSpec spec =
         ft::CaseBuilder(h)
             .material({.name = "water", .density = rho, .viscosity = 1e-3})
             .tank(Vec3::Zero(), closed ? Vec3(W, W, H) : Vec3(W, W, 1.5 * H), !closed)
             .box(Vec3::Zero(), Vec3(W, W, H), fmo::Lattice::jittered)
-            .spec(),
-        2e-3, incremental);
+            .spec();
+    spec.numerics.free_surface = surface_condition;
+    ft::TankDriver tank(std::move(spec), 2e-3, incremental);
     const real v0 = tank.start_volume()[0];
     tank.initial_pressure();
     TankRun out;
@@ -80,9 +83,10 @@ TankRun run_tank(bool incremental, real end_time, bool closed = false) {
     }
     std::printf("%s: bottom pressure %.4f rho g H, max |v| over the run %.2e m/s, volume ratio "
                 "%.5f\n",
-                closed        ? "closed"
-                : incremental ? "incremental, stabilised"
-                              : "non-incremental",
+                closed                                     ? "closed"
+                : std::string(surface_condition) == "weak" ? "incremental, weak free surface"
+                : incremental                              ? "incremental, stabilised"
+                                                           : "non-incremental",
                 out.bottom_pressure, out.max_speed, out.volume_ratio);
     return out;
 }
@@ -93,6 +97,17 @@ TEST(HydrostaticTank, WaterAtRestKeepsHydrostaticPressureAndVolume) {
     const TankRun r = run_tank(true, 1.0);
     // Acceptance bounds of the solver (issue): 3 %, 0.01 sqrt(g H), 0.5 %. The discrete
     // hydrostatic state is an exact equilibrium of the scheme, so the run sits far inside them.
+    EXPECT_NEAR(r.bottom_pressure, 1.0, 0.03);
+    EXPECT_LT(r.max_speed, 0.01 * std::sqrt(g * H));
+    EXPECT_NEAR(r.volume_ratio, 1.0, 0.005);
+}
+
+// The weak free-surface condition (solve/weak_surface.hpp): the surface nodes keep their
+// continuity rows, and the pressure reaches zero h/2 above them, where the particles' volume
+// ends. The same bounds as the strong rows.
+TEST(HydrostaticTank, WeakFreeSurfaceKeepsHydrostaticPressureAndVolume) {
+    const real g = 9.81, H = 0.1;
+    const TankRun r = run_tank(true, 1.0, false, "weak");
     EXPECT_NEAR(r.bottom_pressure, 1.0, 0.03);
     EXPECT_LT(r.max_speed, 0.01 * std::sqrt(g * H));
     EXPECT_NEAR(r.volume_ratio, 1.0, 0.005);

@@ -39,7 +39,7 @@ TEST(PressureConstraints, FreeSurfaceReleasesItsPressureOverTheGivenSteps) {
     const auto mesh = tets({{0, 1, 2, 3}, {1, 2, 3, 4}});
     const auto s = step(mesh, 5, {0, 4}, {400, 10, 20, 30, -100});
     fs::PressureConstraints c;
-    EXPECT_EQ(c.impose(s, 2.0), 0);
+    EXPECT_EQ(c.impose(s, 2.0, false), 0);
     EXPECT_TRUE(c.known(s.dofs.equation(0)));
     EXPECT_TRUE(c.known(s.dofs.equation(4)));
     EXPECT_FALSE(c.known(s.dofs.equation(2)));
@@ -53,7 +53,7 @@ TEST(PressureConstraints, APocketWithNoFreeSurfaceIsPinnedOnce) {
     const auto mesh = tets({{0, 1, 2, 3}, {1, 2, 3, 4}, {5, 6, 7, 8}, {6, 7, 8, 9}});
     const auto s = step(mesh, 10, {0}, std::vector<double>(10, 100.0));
     fs::PressureConstraints c;
-    EXPECT_EQ(c.impose(s, 1.0), 1);
+    EXPECT_EQ(c.impose(s, 1.0, false), 1);
     int pinned = 0;
     for (index_t i = 5; i <= 9; ++i) {
         const index_t eq = s.dofs.equation(i);
