@@ -65,3 +65,16 @@ TEST(PressureConstraints, APocketWithNoFreeSurfaceIsPinnedOnce) {
     EXPECT_EQ(pinned, 1);
     for (index_t i = 1; i <= 4; ++i) EXPECT_FALSE(c.known(s.dofs.equation(i)));
 }
+
+TEST(PressureConstraints, WeakSurfaceSolvesTheSurfaceRowsAndStillPinsPockets) {
+    // The same two groups with the weak free surface: no surface row is known, and the pocket
+    // with no surface node is still pinned once.
+    const auto mesh = tets({{0, 1, 2, 3}, {1, 2, 3, 4}, {5, 6, 7, 8}, {6, 7, 8, 9}});
+    const auto s = step(mesh, 10, {0}, std::vector<double>(10, 100.0));
+    fs::PressureConstraints c;
+    EXPECT_EQ(c.impose(s, 2.0, true), 1);
+    EXPECT_FALSE(c.known(s.dofs.equation(0)));
+    int known = 0;
+    for (index_t i = 0; i < 10; ++i) known += c.known(s.dofs.equation(i)) ? 1 : 0;
+    EXPECT_EQ(known, 1);
+}
