@@ -92,7 +92,7 @@ struct NumericsSpec {
     real surface_release = 2;
     /// The free surface's condition in the pressure equation: "strong" (p = 0 rows) or "weak"
     /// (the Robin faces of solve/weak_surface.hpp; docs/solver.md, "The weak free surface").
-    std::string free_surface = "strong";
+    std::string free_surface = "weak";
     real tessellation_margin = 3; ///< fixed nodes farther than this many h from the moving
                                   ///< nodes' box are not tessellated (seed 7.1)
 };

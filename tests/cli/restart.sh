@@ -62,7 +62,8 @@ check "summary counts all steps" grep -q '"steps": 60' "$out/half/summary.json"
 # --- with the advected domain (numerics.advected_alpha): the checkpoint carries the last step's
 # mesh, without which the first remesh after the restart would forget it
 advected_case=$out/advected_case.toml
-sed 's/^spacing = 0.005$/spacing = 0.005\nadvected_alpha = 2.0/' "$case_file" > "$advected_case"
+# (The strong free-surface rows: the step after 0.037 s below was found with them.)
+sed 's/^spacing = 0.005$/spacing = 0.005\nadvected_alpha = 2.0\nfree_surface = "strong"/' "$case_file" > "$advected_case"
 run "$advected_case" -o "$out/full_adv" > "$out/full_adv.log" 2>&1
 # (stopped at t = 0.037 s: the step after it keeps tets by the advected domain; a restart that
 # lost the domain would not)
@@ -158,7 +159,10 @@ check "full disk: the last checkpoint is intact" cmp -s "$out/full_disk_before.h
 check "full disk: no temporary file left" no_temporaries "$out/full_disk"
 
 # --- divergence names the worst node -------------------------------------------------------------
-sed -e 's/^dt = 1e-3$/dt = 0.05\ndt_max = 0.05/' -e 's/^end = 0.06$/end = 1/' "$case_file" > "$out/diverging.toml"
+# (With the strong free-surface rows it diverges at its first step; the weak condition holds it
+# longer.)
+sed -e 's/^dt = 1e-3$/dt = 0.05\ndt_max = 0.05/' -e 's/^end = 0.06$/end = 1/' \
+  -e 's/^spacing = 0.005$/spacing = 0.005\nfree_surface = "strong"/' "$case_file" > "$out/diverging.toml"
 run "$out/diverging.toml" -o "$out/diverging" > "$out/diverging.log" 2>&1
 check "diverging: exit 2" [ $? -eq 2 ]
 # (Its first step's failed solves are retried at smaller steps: t is that of the last try.)

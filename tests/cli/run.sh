@@ -25,7 +25,9 @@ for key in case version status end_time steps nodes_max wall_seconds us_per_node
 done
 check "status completed" grep -q '"status": "completed"' "$out/couette/summary.json"
 
-# A time step far too large for the flow: diverges at the first step.
+# A time step far too large for the flow: diverges at the first step. With the strong free-surface
+# rows its pressure solves fail, which is what the retries below are checked on (with the weak
+# condition they converge, and the run stops on the flow's speed).
 cat > "$out/diverging.toml" <<'TOML'
 gravity = [0.0, 0.0, -9.81]
 [case]
@@ -38,6 +40,7 @@ dt_max = 0.05
 every = 0.1
 [numerics]
 spacing = 0.01
+free_surface = "strong"
 [[material]]
 name = "water"
 model = "newtonian"
