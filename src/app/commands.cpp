@@ -136,10 +136,10 @@ std::string describe_geometry(const model::SlidingSurface& surface) {
     return std::visit(GeometryText{}, surface.geometry);
 }
 
-/// Tets per TetStatus, indexed by the enumerator's value (contact_wedge is the last one).
-std::array<index_t, 6> count_status(const mesh::TetMesh& m) {
-    static_assert(static_cast<std::size_t>(mesh::TetStatus::contact_wedge) == 5);
-    std::array<index_t, 6> n{};
+/// Tets per TetStatus, indexed by the enumerator's value (splash is the last one).
+std::array<index_t, 7> count_status(const mesh::TetMesh& m) {
+    static_assert(static_cast<std::size_t>(mesh::TetStatus::splash) == 6);
+    std::array<index_t, 7> n{};
     for (auto s : m.status) ++n[static_cast<std::size_t>(s)];
     return n;
 }

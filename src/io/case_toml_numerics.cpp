@@ -54,6 +54,8 @@ model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
                   "stabilisation",
                   "extrapolate",
                   "advected_alpha",
+                  "memory_alpha",
+                  "drop_splash",
                   "volume_relaxation",
                   "surface_release",
                   "free_surface"});
@@ -91,6 +93,12 @@ model::NumericsSpec read_numerics(const Table& t, real gis_spacing) {
         t.fail("advected_alpha",
                fmt::format("{} is below numerics.alpha = {}", num.advected_alpha, num.alpha),
                "0 (off) or a number >= numerics.alpha");
+    t.read("memory_alpha", non_negative, num.memory_alpha);
+    if (num.memory_alpha > 0 && num.memory_alpha < num.alpha)
+        t.fail("memory_alpha",
+               fmt::format("{} is below numerics.alpha = {}", num.memory_alpha, num.alpha),
+               "0 (off) or a number >= numerics.alpha");
+    t.read("drop_splash", num.drop_splash);
     t.read("volume_relaxation", non_negative, num.volume_relaxation);
     if (num.volume_relaxation > 0 && num.volume_relaxation < 1)
         t.fail("volume_relaxation", fmt::format("{} is below one step", num.volume_relaxation),

@@ -19,6 +19,8 @@ MesherParams mesher_params(const model::NumericsSpec& numerics, int threads) {
     p.alpha_shape.alpha = numerics.alpha;
     p.alpha_shape.sliver_fraction = numerics.sliver_fraction;
     p.alpha_shape.advected_alpha = numerics.advected_alpha;
+    p.alpha_shape.memory_alpha = numerics.memory_alpha;
+    p.alpha_shape.drop_splash = numerics.drop_splash;
     p.spacing = numerics.spacing;
     p.tessellation_margin = numerics.tessellation_margin;
     p.threads = threads;
@@ -87,7 +89,7 @@ const TetMesh& Mesher::remesh(model::ParticleCloud& cloud, const model::Solids& 
 
     clock.restart();
     classify_tets(cloud.position(), cloud.flags(), solids, params_.alpha_shape, mesh_, scratch_,
-                  &advected_);
+                  &advected_, cloud.velocity());
     timings_.alpha_shape = clock.seconds();
 
     clock.restart();
@@ -104,7 +106,7 @@ const TetMesh& Mesher::remesh(model::ParticleCloud& cloud, const model::Solids& 
 }
 
 void Mesher::remember_domain(std::span<const Vec3> x) {
-    if (params_.alpha_shape.advected_alpha > 0) advected_.capture(mesh_, x);
+    if (params_.alpha_shape.uses_last_mesh()) advected_.capture(mesh_, x);
 }
 
 void Mesher::follow_domain(std::span<const index_t> new_index, index_t size) {

@@ -46,7 +46,7 @@ public:
 
     /// Keeps the current mesh on the positions x (the nodes after the step's move) as the
     /// domain the next remesh's alpha test consults (advected_domain.hpp); a no-op unless
-    /// numerics.advected_alpha > 0.
+    /// the alpha test uses it (AlphaShapeParams::uses_last_mesh).
     void remember_domain(std::span<const Vec3> x);
     /// Follows the remembered domain through add/remove (AdvectedDomain::renumber).
     void follow_domain(std::span<const index_t> new_index, index_t size);

@@ -19,6 +19,9 @@ enum class TetStatus : std::uint8_t {
     /// a contact-line wedge: wall/basal nodes and moving nodes, all of them on the free
     /// surface (boundary.hpp, drop_contact_wedges)
     contact_wedge,
+    /// new, all its nodes moving free-surface or isolated ones, their velocities pulling it
+    /// apart (AlphaShapeParams::drop_splash)
+    splash,
 };
 
 struct TetMesh {
@@ -41,6 +44,11 @@ struct TetMesh {
     /// Tets kept although too large for the alpha test, because they lie in the last step's
     /// advected domain (AlphaShapeParams::advected_alpha).
     index_t advected_kept = 0;
+    /// Tets kept although too large for the alpha test, because the last step's mesh had all
+    /// their edges (AlphaShapeParams::memory_alpha).
+    index_t remembered_kept = 0;
+    /// Tets dropped as a splash bridging air (AlphaShapeParams::drop_splash).
+    index_t splash_dropped = 0;
     /// Number of nodes that were tessellated.
     index_t tessellated_nodes = 0;
 

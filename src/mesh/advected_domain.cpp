@@ -88,4 +88,24 @@ bool AdvectedDomain::contains(const Tet& t, const Vec3& p) const {
     return false;
 }
 
+bool AdvectedDomain::has_edge(index_t a, index_t b) const {
+    const auto captured = [this](index_t v) {
+        return v >= 0 && v < static_cast<index_t>(d_.captured_of.size()) ? d_.captured_of[v]
+                                                                         : invalid_index;
+    };
+    const index_t ca = captured(a), cb = captured(b);
+    if (ca == invalid_index || cb == invalid_index) return false;
+    for (index_t s = star_offset_[ca]; s < star_offset_[ca + 1]; ++s) {
+        const Tet& old = d_.tets[static_cast<std::size_t>(star_[s])];
+        if (old[0] == cb || old[1] == cb || old[2] == cb || old[3] == cb) return true;
+    }
+    return false;
+}
+
+bool AdvectedDomain::has_all_edges(const Tet& t) const {
+    for (const auto& e : tet_edges)
+        if (!has_edge(t[e[0]], t[e[1]])) return false;
+    return true;
+}
+
 } // namespace frana::mesh

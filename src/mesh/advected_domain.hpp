@@ -44,6 +44,12 @@ public:
     /// few h can be; a point beyond them counts as outside.
     [[nodiscard]] bool contains(const Tet& t, const Vec3& p) const;
 
+    /// True if nodes a and b (current indices) were joined by an edge of a captured tet.
+    [[nodiscard]] bool has_edge(index_t a, index_t b) const;
+    /// True if all six edges of `t` (current node indices) were edges of captured tets: the
+    /// tet joins only nodes the last mesh already joined.
+    [[nodiscard]] bool has_all_edges(const Tet& t) const;
+
 private:
     void build_stars();
 

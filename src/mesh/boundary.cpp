@@ -19,6 +19,7 @@ void find_boundary_faces(TetMesh& mesh, std::span<const model::Flags> flags) {
             break;
         case TetStatus::too_large:
         case TetStatus::contact_wedge:
+        case TetStatus::splash:
             side[e] = air;
             break;
         case TetStatus::fixed_only:

@@ -13,6 +13,16 @@ namespace frana::mesh {
     return (b - a).dot((c - a).cross(d - a)) / 6.0;
 }
 
+/// Rate of change of the signed volume when the vertices move with velocities va..vd: the
+/// derivative of signed_volume, V times the divergence of the linear velocity field.
+[[nodiscard]] inline real volume_rate(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                                      const Vec3& va, const Vec3& vb, const Vec3& vc,
+                                      const Vec3& vd) {
+    const Vec3 u = b - a, v = c - a, w = d - a;
+    return ((vb - va).dot(v.cross(w)) + u.dot((vc - va).cross(w)) + u.dot(v.cross(vd - va))) /
+           6.0;
+}
+
 /// Radius of the circumscribed sphere; +infinity for a flat tet.
 [[nodiscard]] inline real circumradius(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     const Vec3 u = b - a, v = c - a, w = d - a;

@@ -81,6 +81,13 @@ struct NumericsSpec {
     /// if its centroid lies in the last step's domain moved to now (mesh/advected_domain.hpp);
     /// 0 = off.
     real advected_alpha = 0;
+    /// Keep a tet that fails the alpha test while its circumradius is below memory_alpha h if
+    /// the last step's mesh had all its six edges (mesh::AlphaShapeParams::memory_alpha;
+    /// docs/mesh.md); 0 = off.
+    real memory_alpha = 0;
+    /// Drop a new all-free-surface tet whose nodes fly apart, a splash bridging air
+    /// (mesh::AlphaShapeParams::drop_splash; docs/mesh.md).
+    bool drop_splash = false;
     /// Restore each material's missing kept volume (against t = 0, its flying nodes counted)
     /// over this many steps, by a uniform volume rate in its continuity equation
     /// (solve::StepInputs::dilatation, solve/volume_source.hpp; docs/solver.md, "Volume

@@ -155,7 +155,7 @@ Checkpoint Simulation::resume() {
             fmt::format("resumed from a checkpoint of frana {} (this is {}): the result may "
                         "differ from an unbroken run",
                         c.frana_version, version_string));
-    if (c.advected && spec_.numerics.advected_alpha > 0)
+    if (c.advected && mesher_.params().alpha_shape.uses_last_mesh())
         mesher_.restore_domain(std::move(*c.advected));
     return c;
 }
@@ -376,6 +376,8 @@ void Simulation::add_and_remove(StepRecord& r) {
     r.added_by_material = counts.added_by_material;
     r.removed_by_material = counts.removed_by_material;
     r.advected_kept = mesh_->advected_kept;
+    r.remembered_kept = mesh_->remembered_kept;
+    r.splash_dropped = mesh_->splash_dropped;
     const index_t materials = spec_.materials.size();
     r.added_by_material.resize(static_cast<std::size_t>(materials), 0);
     r.removed_by_material.resize(static_cast<std::size_t>(materials), 0);

@@ -60,6 +60,8 @@ StepTable::StepTable(const model::MaterialTable& materials) {
         count("basal_slipping", reported(&StepReport::slipping_nodes)),
         count("basal_capped", reported(&StepReport::capped_nodes)),
         count("advected_kept", field(&StepRecord::advected_kept)),
+        count("remembered_kept", field(&StepRecord::remembered_kept)),
+        count("splash_dropped", field(&StepRecord::splash_dropped)),
         number("volume_remeshed", 9, field(&StepRecord::volume_remeshed)),
         number("volume_moved", 9, field(&StepRecord::volume_moved)),
     };

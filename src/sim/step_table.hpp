@@ -10,6 +10,7 @@
 //   pushed_out, pushed_out_terrain  particles put back onto a wall, above a sliding surface
 //   basal_active, basal_slipping, basal_capped   basal unknowns, of which slipping, capped
 //   advected_kept                   tets kept by the advected domain
+//   remembered_kept, splash_dropped tets kept by the last mesh's edges, dropped as a splash
 //   volume_remeshed, volume_moved   kept mesh volume before and after the move, m3
 //   volume.<material>               kept mesh volume of each material after the move, m3
 //   solver.<material>, remesh.<material>   the step's change of the material's volume, m3, by
@@ -42,6 +43,8 @@ struct StepRecord {
     index_t added = 0;
     index_t removed = 0;
     index_t advected_kept = 0;
+    index_t remembered_kept = 0;
+    index_t splash_dropped = 0;
     real volume_remeshed = 0;
     real volume_moved = 0;
     std::vector<real> volumes;  ///< per material

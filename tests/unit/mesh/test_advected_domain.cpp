@@ -7,6 +7,7 @@
 #include "fixtures.hpp"
 #include "mesh/add_remove.hpp"
 #include "mesh/advected_domain.hpp"
+#include "mesh/alpha_shape.hpp"
 #include "mesh/boundary.hpp"
 #include "mesh/tet_geometry.hpp"
 
@@ -116,4 +117,134 @@ TEST(AdvectedDomain, StretchingSheetKeepsTheVolumeItWasMovedTo) {
                 without, with);
     EXPECT_GT(with, 0.97);
     EXPECT_LT(without, 0.9);
+}
+
+TEST(AdvectedDomain, KnowsTheEdgesOfTheLastMeshThroughARemoval) {
+    // Every edge of a kept tet is known, and no pair that no kept tet joins is; after a removal
+    // the survivors' edges are found under their new indices, and a new node has none.
+    auto cloud = ft::cube_cloud(0.4, h, fmo::Lattice::jittered);
+    fm::Mesher mesher(ft::mesher_params(h));
+    const auto& mesh = mesher.remesh(cloud, fmo::Solids{});
+    fm::AdvectedDomain domain;
+    domain.capture(mesh, cloud.position());
+    std::vector<std::vector<char>> joined(static_cast<std::size_t>(cloud.size()),
+                                          std::vector<char>(cloud.size(), 0));
+    for (index_t e : mesh.kept) {
+        const Tet& t = mesh.tets[e];
+        EXPECT_TRUE(domain.has_all_edges(t));
+        for (const auto& k : fm::tet_edges) joined[t[k[0]]][t[k[1]]] = joined[t[k[1]]][t[k[0]]] = 1;
+    }
+    index_t wrong = 0, pairs = 0;
+    for (index_t a = 0; a < cloud.size(); ++a)
+        for (index_t b = a + 1; b < cloud.size(); ++b) {
+            wrong += domain.has_edge(a, b) != (joined[a][b] != 0);
+            pairs += joined[a][b];
+        }
+    EXPECT_GT(pairs, 300);
+    EXPECT_EQ(wrong, 0);
+
+    std::vector<char> remove(static_cast<std::size_t>(cloud.size()), 0);
+    remove[0] = 1;
+    const std::vector<index_t> new_index = cloud.remove(remove);
+    fmo::NodeInit added;
+    added.position = Vec3::Constant(0.2);
+    cloud.add(added);
+    domain.renumber(new_index, cloud.size());
+    wrong = 0;
+    for (index_t a = 1; a < static_cast<index_t>(joined.size()); ++a)
+        for (index_t b = a + 1; b < static_cast<index_t>(joined.size()); ++b)
+            wrong += domain.has_edge(new_index[a], new_index[b]) != (joined[a][b] != 0);
+    EXPECT_EQ(wrong, 0);
+    for (index_t a = 0; a + 1 < cloud.size(); ++a) EXPECT_FALSE(domain.has_edge(a, cloud.size() - 1));
+}
+
+TEST(AdvectedDomain, StretchingSheetKeepsItsVolumeByTheLastMeshsEdges) {
+    // The sheet of StretchingSheetKeepsTheVolumeItWasMovedTo, kept by the edge memory alone:
+    // the stretch keeps the lattice's connectivity, so every stretched tet joins nodes the last
+    // mesh joined and stays while R <= memory_alpha h. Past the cap the sheet tears as without
+    // any memory: at 1.4 h the cap is the alpha test itself.
+    constexpr real f = 1.07;
+    constexpr int n = 10, rounds = 10;
+    const auto stretch = [&](real memory_alpha) {
+        auto cloud = ft::sheet_cloud(n, h);
+        auto params = ft::mesher_params(h);
+        params.alpha_shape.memory_alpha = memory_alpha;
+        fm::Mesher mesher(params);
+        real volume0 = fm::kept_volume(mesher.remesh(cloud, fmo::Solids{}), cloud.position());
+        index_t remembered = 0;
+        for (int r = 0; r < rounds; ++r) {
+            for (index_t i = 0; i < cloud.size(); ++i) {
+                cloud.position()[i].x() *= f;
+                cloud.position()[i].y() *= f;
+            }
+            volume0 *= f * f;
+            mesher.remember_domain(cloud.position());
+            mesher.follow_domain({}, cloud.size());
+            remembered += mesher.remesh(cloud, fmo::Solids{}).remembered_kept;
+        }
+        std::printf("memory_alpha %.1f: kept %.3f of the stretched volume, %d tets by the edges\n",
+                    memory_alpha, fm::kept_volume(mesher.mesh(), cloud.position()) / volume0,
+                    static_cast<int>(remembered));
+        return fm::kept_volume(mesher.mesh(), cloud.position()) / volume0;
+    };
+    const real without = stretch(0), capped = stretch(1.4), with = stretch(2.0);
+    EXPECT_GT(with, 0.97);
+    EXPECT_LT(without, 0.9);
+    EXPECT_NEAR(capped, without, 1e-12);
+}
+
+TEST(AlphaShape, SplashVelocitiesAreThoseThatOpenATetIncoherently) {
+    const std::array<Vec3, 4> x = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+    const Vec3 c = 0.25 * (x[0] + x[1] + x[2] + x[3]);
+    std::array<Vec3, 4> out, in, body, jet;
+    for (int i = 0; i < 4; ++i) {
+        out[i] = x[i] - c;                          // thrown apart from the centre
+        in[i] = c - x[i];                           // drawn together
+        body[i] = Vec3(2, 0, -1) + 0.1 * (x[i] - c); // one body, slightly spreading
+        jet[i] = Vec3(0, 0, 1 + 3 * x[i].z());      // stretched along its axis: speeds 1 and 4
+    }
+    // The volume rate is that of the linear field: divergence 3 / 0.3 / 3 times the volume.
+    const real v = fm::signed_volume(x[0], x[1], x[2], x[3]);
+    EXPECT_NEAR(fm::volume_rate(x[0], x[1], x[2], x[3], out[0], out[1], out[2], out[3]), 3 * v,
+                1e-14);
+    EXPECT_NEAR(fm::volume_rate(x[0], x[1], x[2], x[3], jet[0], jet[1], jet[2], jet[3]), 3 * v,
+                1e-14);
+    EXPECT_TRUE(fm::splash_velocities(x, out));
+    EXPECT_FALSE(fm::splash_velocities(x, in));
+    EXPECT_FALSE(fm::splash_velocities(x, body));
+    EXPECT_TRUE(fm::splash_velocities(x, jet)); // one node 4 times as fast as another
+}
+
+TEST(AlphaShape, NewTetOfSurfaceNodesFlyingApartIsDroppedAsASplash) {
+    // A corner tet 0123 and a flying node 4 far away; then node 4 comes to face 123 from the
+    // other side, so that the next tessellation has the new tet 1234, all of whose nodes were on
+    // the free surface or isolated. Flying away from the face, 4 makes it a splash and it is
+    // dropped; moving with the others it is kept, as it is with drop_splash off. The old tet
+    // 0123 is kept throughout: the last mesh had its edges.
+    const std::vector<Vec3> p = {Vec3(0, 0, 0), Vec3(h, 0, 0), Vec3(0, h, 0), Vec3(0, 0, h),
+                                 Vec3::Constant(5 * h)};
+    const auto run = [&](bool drop, const Vec3& v4) {
+        fmo::ParticleCloud cloud;
+        for (const Vec3& q : p) {
+            fmo::NodeInit node;
+            node.position = q;
+            cloud.add(node);
+        }
+        auto params = ft::mesher_params(h);
+        params.alpha_shape.drop_splash = drop;
+        fm::Mesher mesher(params);
+        const auto& first = mesher.remesh(cloud, fmo::Solids{});
+        EXPECT_EQ(first.kept_count(), 1);
+        EXPECT_TRUE(cloud.has(4, fmo::NodeFlag::isolated));
+        mesher.remember_domain(cloud.position());
+        cloud.position()[4] = Vec3::Constant(1.05 * h); // beyond the circumsphere of 0123
+        for (index_t i = 0; i < 4; ++i) cloud.velocity()[i] = Vec3(1, 0, 0);
+        cloud.velocity()[4] = v4;
+        const auto& m = mesher.remesh(cloud, fmo::Solids{});
+        return std::pair{m.kept_count(), m.splash_dropped};
+    };
+    const auto kept = [](index_t n, index_t splash) { return std::pair{n, splash}; };
+    EXPECT_EQ(run(false, Vec3(2, 1, 1)), kept(2, 0));
+    EXPECT_EQ(run(true, Vec3(1, 0, 0)), kept(2, 0));
+    EXPECT_EQ(run(true, Vec3(2, 1, 1)), kept(1, 1));
 }

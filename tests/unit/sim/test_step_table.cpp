@@ -46,6 +46,8 @@ StepRecord example() {
     r.added = 11;
     r.removed = 12;
     r.advected_kept = 4;
+    r.remembered_kept = 6;
+    r.splash_dropped = 1;
     r.volume_remeshed = 1.0 / 7;
     r.volume_moved = 2.0 / 7;
     r.volumes = {1e-3 / 3, std::numeric_limits<real>::quiet_NaN()};
@@ -66,7 +68,7 @@ TEST(StepTable, HeaderIsTheColumnsOfStepsCsv) {
     EXPECT_EQ(StepTable(materials({"water", "mud"})).header(),
               "step,time,dt,picard,picard_change,momentum_iterations,pressure_iterations,nodes,"
               "isolated,added,removed,pushed_out,pushed_out_terrain,basal_active,basal_slipping,"
-              "basal_capped,advected_kept,volume_remeshed,volume_moved,volume.water,volume.mud,"
+              "basal_capped,advected_kept,remembered_kept,splash_dropped,volume_remeshed,volume_moved,volume.water,volume.mud,"
               "solver.water,remesh.water,flying.water,outflow.water,added.water,removed.water,"
               "solver.mud,remesh.mud,flying.mud,outflow.mud,added.mud,removed.mud,"
               "t_mesh,t_assembly,t_solve,t_output");
@@ -76,11 +78,12 @@ TEST(StepTable, HeaderIsTheColumnsOfStepsCsv) {
 TEST(StepTable, RowHasTheNumberFormatsOfStepsCsv) {
     const StepRecord r = example();
     std::string expected = fmt::format(
-        "{},{:.9g},{:.6g},{},{:.3g},{},{},{},{},{},{},{},{},{},{},{},{}", r.step, r.time, r.dt,
+        "{},{:.9g},{:.6g},{},{:.3g},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.step, r.time, r.dt,
         r.report.picard_iterations, r.report.picard_change, r.report.momentum_iterations,
         r.report.pressure_iterations, r.nodes, r.isolated, r.added, r.removed,
         r.moved.pushed_out_of_walls, r.moved.pushed_out_of_surfaces, r.report.basal_nodes,
-        r.report.slipping_nodes, r.report.capped_nodes, r.advected_kept);
+        r.report.slipping_nodes, r.report.capped_nodes, r.advected_kept,
+        r.remembered_kept, r.splash_dropped);
     expected += fmt::format(",{:.9g},{:.9g}", r.volume_remeshed, r.volume_moved);
     for (real v : r.volumes) expected += fmt::format(",{:.9g}", v);
     for (std::size_t m = 0; m < 2; ++m)
@@ -110,7 +113,7 @@ TEST(StepTable, RowHasAFieldPerHeaderColumn) {
                   std::count(row.begin(), row.end(), ','))
             << header << "\n"
             << row;
-        EXPECT_EQ(table.columns().size(), 23 + 7 * n);
+        EXPECT_EQ(table.columns().size(), 25 + 7 * n);
     }
 }
 
