@@ -88,6 +88,8 @@ const TetMesh& Mesher::remesh(model::ParticleCloud& cloud, const model::Solids& 
     timings_.tessellation = clock.seconds();
 
     clock.restart();
+    if (params_.alpha_shape.memory_alpha > 0 && !advected_.empty())
+        advected_.find_contacts(cloud.flags());
     classify_tets(cloud.position(), cloud.flags(), solids, params_.alpha_shape, mesh_, scratch_,
                   &advected_, cloud.velocity());
     timings_.alpha_shape = clock.seconds();

@@ -108,4 +108,34 @@ bool AdvectedDomain::has_all_edges(const Tet& t) const {
     return true;
 }
 
+void AdvectedDomain::find_contacts(std::span<const model::Flags> flags) {
+    // The fixed nodes by captured index: a fixed node is never removed, so each maps.
+    std::vector<char> fixed(d_.x.size(), 0);
+    const auto n = std::min(flags.size(), d_.captured_of.size());
+    for (std::size_t i = 0; i < n; ++i)
+        if (d_.captured_of[i] != invalid_index && model::is_fixed(flags[i]))
+            fixed[static_cast<std::size_t>(d_.captured_of[i])] = 1;
+    touched_fixed_.assign(flags.size(), 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const index_t c = d_.captured_of[i];
+        if (c == invalid_index || model::is_fixed(flags[i])) continue;
+        for (index_t s = star_offset_[c]; s < star_offset_[c + 1] && !touched_fixed_[i]; ++s)
+            for (index_t v : d_.tets[static_cast<std::size_t>(star_[s])])
+                if (fixed[static_cast<std::size_t>(v)]) touched_fixed_[i] = 1;
+    }
+}
+
+bool AdvectedDomain::has_all_contacts(const Tet& t, std::span<const model::Flags> flags) const {
+    const auto touched = [this](index_t v) {
+        return v < static_cast<index_t>(touched_fixed_.size()) && touched_fixed_[v] != 0;
+    };
+    for (const auto& e : tet_edges) {
+        const index_t a = t[e[0]], b = t[e[1]];
+        const bool fa = model::is_fixed(flags[a]), fb = model::is_fixed(flags[b]);
+        if (fa && fb) continue;
+        if (fa ? !touched(b) : fb ? !touched(a) : !has_edge(a, b)) return false;
+    }
+    return true;
+}
+
 } // namespace frana::mesh

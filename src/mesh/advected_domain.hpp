@@ -11,6 +11,7 @@
 
 #include "core/types.hpp"
 #include "mesh/TetMesh.hpp"
+#include "model/flags.hpp"
 
 namespace frana::mesh {
 
@@ -50,12 +51,24 @@ public:
     /// tet joins only nodes the last mesh already joined.
     [[nodiscard]] bool has_all_edges(const Tet& t) const;
 
+    /// Finds, with the nodes' flags (current indices), the moving nodes that touched a fixed
+    /// (wall or basal) node in the captured tets, for has_all_contacts. Call after the last
+    /// renumber and before has_all_contacts.
+    void find_contacts(std::span<const model::Flags> flags);
+    /// has_all_edges with the fixed nodes taken as one body: the flow slides past Eulerian
+    /// wall and basal nodes, so the partner of a moving node on them changes every step while
+    /// the contact does not. An edge between two fixed nodes counts as known, and one between
+    /// a moving and a fixed node if the moving node touched a fixed node in the captured tets
+    /// (find_contacts).
+    [[nodiscard]] bool has_all_contacts(const Tet& t, std::span<const model::Flags> flags) const;
+
 private:
     void build_stars();
 
     AdvectedDomainData d_;
     std::vector<index_t> star_offset_; ///< CSR: tets around each captured node
     std::vector<index_t> star_;        ///< indices into d_.tets
+    std::vector<char> touched_fixed_;  ///< by current index (find_contacts)
 };
 
 } // namespace frana::mesh

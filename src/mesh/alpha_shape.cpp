@@ -88,7 +88,7 @@ void classify_tets(std::span<const Vec3> x, std::span<const model::Flags> flags,
                 } else if (const real R = circumradius(a, b, c, d);
                            too_large(R, params.alpha, mesh.h)) {
                     from_edges = by_edges && !too_large(R, params.memory_alpha, mesh.h) &&
-                                 advected->has_all_edges(t);
+                                 advected->has_all_contacts(t, flags);
                     from_advected = !from_edges && by_domain &&
                                     !too_large(R, params.advected_alpha, mesh.h) &&
                                     advected->contains(t, centroid);

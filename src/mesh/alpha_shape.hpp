@@ -24,8 +24,9 @@ struct AlphaShapeParams {
     /// advected to now (advected_domain.hpp) is kept while R_e <= advected_alpha h; 0 = off.
     real advected_alpha = 0;
     /// A tet that fails the alpha test but whose six edges were all edges of the last step's
-    /// kept mesh (AdvectedDomain::has_all_edges) is kept while R_e <= memory_alpha h: the
-    /// flow stretched it, it did not join anything new. The cap lets a body tear. 0 = off.
+    /// kept mesh, the wall and basal nodes taken as one body (AdvectedDomain::has_all_contacts),
+    /// is kept while R_e <= memory_alpha h: the flow stretched it, it did not join anything
+    /// new. The cap lets a body tear. 0 = off.
     real memory_alpha = 0;
     /// Drop a new tet (one with an edge the last mesh did not have) whose four nodes are all
     /// moving free-surface or isolated nodes and whose velocities pull it apart

@@ -248,3 +248,26 @@ TEST(AlphaShape, NewTetOfSurfaceNodesFlyingApartIsDroppedAsASplash) {
     EXPECT_EQ(run(true, Vec3(1, 0, 0)), kept(2, 0));
     EXPECT_EQ(run(true, Vec3(2, 1, 1)), kept(1, 1));
 }
+
+TEST(AdvectedDomain, TakesTheFixedNodesAsOneBodyForTheContacts) {
+    // Floor nodes 0-5 (fixed) and moving nodes 6-9; the last mesh had tets 0126 and 6789.
+    // Node 6 touched the floor, so its new edges to floor nodes 3, 4, 5 are contacts it had;
+    // node 7 never touched the floor.
+    std::vector<fmo::Flags> flags(10, 0);
+    for (int i = 0; i < 6; ++i) flags[static_cast<std::size_t>(i)] = fmo::basal;
+    fm::AdvectedDomainData data;
+    data.x.assign(10, Vec3::Zero());
+    data.tets = {Tet{0, 1, 2, 6}, Tet{6, 7, 8, 9}};
+    for (index_t i = 0; i < 10; ++i) data.captured_of.push_back(i);
+    fm::AdvectedDomain domain;
+    domain.restore(std::move(data));
+    domain.find_contacts(flags);
+    EXPECT_TRUE(domain.has_all_contacts(Tet{3, 4, 5, 6}, flags));
+    EXPECT_FALSE(domain.has_all_edges(Tet{3, 4, 5, 6}));
+    EXPECT_FALSE(domain.has_all_contacts(Tet{3, 4, 5, 7}, flags));
+    EXPECT_TRUE(domain.has_all_contacts(Tet{6, 7, 8, 9}, flags));
+    EXPECT_FALSE(domain.has_all_contacts(Tet{6, 7, 8, 0}, flags));
+    EXPECT_FALSE(domain.has_all_contacts(Tet{6, 7, 8, 5}, flags) &&
+                 !domain.has_edge(7, 8)); // 7-8 known, 5-7 a new contact
+    EXPECT_FALSE(domain.has_all_contacts(Tet{6, 7, 8, 5}, flags));
+}
