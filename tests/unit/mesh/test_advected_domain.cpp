@@ -26,6 +26,37 @@ Vec3 centroid(const Tet& t, std::span<const Vec3> x) {
     return 0.25 * (x[t[0]] + x[t[1]] + x[t[2]] + x[t[3]]);
 }
 
+/// The sheet of AddRemove.StretchingSheetIsRefinedWithinItsQuota stretched along x and y by
+/// 7 % per remesh for ten remeshes, with no nodes added: the fraction of the stretched volume
+/// the last mesh keeps, and the tets the last mesh's edges kept on the way.
+struct Stretched {
+    real kept = 0;
+    index_t remembered = 0;
+};
+
+Stretched stretched_sheet(const frana::mesh::AlphaShapeParams& alpha_shape) {
+    constexpr real f = 1.07;
+    constexpr int n = 10, rounds = 10;
+    auto cloud = ft::sheet_cloud(n, h);
+    auto params = ft::mesher_params(h);
+    params.alpha_shape = alpha_shape;
+    fm::Mesher mesher(params);
+    real volume0 = fm::kept_volume(mesher.remesh(cloud, fmo::Solids{}), cloud.position());
+    Stretched out;
+    for (int r = 0; r < rounds; ++r) {
+        for (index_t i = 0; i < cloud.size(); ++i) {
+            cloud.position()[i].x() *= f;
+            cloud.position()[i].y() *= f;
+        }
+        volume0 *= f * f;
+        mesher.remember_domain(cloud.position());
+        mesher.follow_domain({}, cloud.size());
+        out.remembered += mesher.remesh(cloud, fmo::Solids{}).remembered_kept;
+    }
+    out.kept = fm::kept_volume(mesher.mesh(), cloud.position()) / volume0;
+    return out;
+}
+
 } // namespace
 
 TEST(AdvectedDomain, HoldsTheCentroidsOfItsTetsAndNoPointOutsideTheBody) {
@@ -84,31 +115,15 @@ TEST(AdvectedDomain, FollowsTheNodesThroughARemoval) {
 }
 
 TEST(AdvectedDomain, StretchingSheetKeepsTheVolumeItWasMovedTo) {
-    // The sheet of AddRemove.StretchingSheetIsRefinedWithinItsQuota stretched along x and y by
-    // 7 % per remesh, with no nodes added. The advected domain is the last mesh stretched, which
+    // The stretched sheet (stretched_sheet). The advected domain is the last mesh stretched, which
     // has exactly the volume of the stretched sheet: each remesh keeps what it covers, while the
     // alpha test alone drops the stretched tets and the sheet tears: after ten rounds the cells
     // are 1.97 h x 1.97 h x h, whose circumradius, 1.52 h, is past alpha h = 1.4 h (and below
     // advected_alpha h = 2 h).
-    constexpr real f = 1.07;
-    constexpr int n = 10, rounds = 10;
-    const auto stretch = [&](real advected_alpha) {
-        auto cloud = ft::sheet_cloud(n, h);
-        auto params = ft::mesher_params(h);
-        params.alpha_shape.advected_alpha = advected_alpha;
-        fm::Mesher mesher(params);
-        real volume0 = fm::kept_volume(mesher.remesh(cloud, fmo::Solids{}), cloud.position());
-        for (int r = 0; r < rounds; ++r) {
-            for (index_t i = 0; i < cloud.size(); ++i) {
-                cloud.position()[i].x() *= f;
-                cloud.position()[i].y() *= f;
-            }
-            volume0 *= f * f;
-            mesher.remember_domain(cloud.position());
-            mesher.follow_domain({}, cloud.size());
-            mesher.remesh(cloud, fmo::Solids{});
-        }
-        return fm::kept_volume(mesher.mesh(), cloud.position()) / volume0;
+    const auto stretch = [](real advected_alpha) {
+        fm::AlphaShapeParams p;
+        p.advected_alpha = advected_alpha;
+        return stretched_sheet(p).kept;
     };
     // volume0 is the kept volume at t = 0 carried by the stretching; without the memory the
     // remesh forgets it.
@@ -163,29 +178,13 @@ TEST(AdvectedDomain, StretchingSheetKeepsItsVolumeByTheLastMeshsEdges) {
     // the stretch keeps the lattice's connectivity, so every stretched tet joins nodes the last
     // mesh joined and stays while R <= memory_alpha h. Past the cap the sheet tears as without
     // any memory: at 1.4 h the cap is the alpha test itself.
-    constexpr real f = 1.07;
-    constexpr int n = 10, rounds = 10;
-    const auto stretch = [&](real memory_alpha) {
-        auto cloud = ft::sheet_cloud(n, h);
-        auto params = ft::mesher_params(h);
-        params.alpha_shape.memory_alpha = memory_alpha;
-        fm::Mesher mesher(params);
-        real volume0 = fm::kept_volume(mesher.remesh(cloud, fmo::Solids{}), cloud.position());
-        index_t remembered = 0;
-        for (int r = 0; r < rounds; ++r) {
-            for (index_t i = 0; i < cloud.size(); ++i) {
-                cloud.position()[i].x() *= f;
-                cloud.position()[i].y() *= f;
-            }
-            volume0 *= f * f;
-            mesher.remember_domain(cloud.position());
-            mesher.follow_domain({}, cloud.size());
-            remembered += mesher.remesh(cloud, fmo::Solids{}).remembered_kept;
-        }
+    const auto stretch = [](real memory_alpha) {
+        fm::AlphaShapeParams p;
+        p.memory_alpha = memory_alpha;
+        const Stretched r = stretched_sheet(p);
         std::printf("memory_alpha %.1f: kept %.3f of the stretched volume, %d tets by the edges\n",
-                    memory_alpha, fm::kept_volume(mesher.mesh(), cloud.position()) / volume0,
-                    static_cast<int>(remembered));
-        return fm::kept_volume(mesher.mesh(), cloud.position()) / volume0;
+                    memory_alpha, r.kept, static_cast<int>(r.remembered));
+        return r.kept;
     };
     const real without = stretch(0), capped = stretch(1.4), with = stretch(2.0);
     EXPECT_GT(with, 0.97);
@@ -267,7 +266,6 @@ TEST(AdvectedDomain, TakesTheFixedNodesAsOneBodyForTheContacts) {
     EXPECT_FALSE(domain.has_all_contacts(Tet{3, 4, 5, 7}, flags));
     EXPECT_TRUE(domain.has_all_contacts(Tet{6, 7, 8, 9}, flags));
     EXPECT_FALSE(domain.has_all_contacts(Tet{6, 7, 8, 0}, flags));
-    EXPECT_FALSE(domain.has_all_contacts(Tet{6, 7, 8, 5}, flags) &&
-                 !domain.has_edge(7, 8)); // 7-8 known, 5-7 a new contact
-    EXPECT_FALSE(domain.has_all_contacts(Tet{6, 7, 8, 5}, flags));
+    EXPECT_TRUE(domain.has_edge(7, 8));
+    EXPECT_FALSE(domain.has_all_contacts(Tet{6, 7, 8, 5}, flags)); // 5-7 is a new contact
 }
