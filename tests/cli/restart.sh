@@ -78,6 +78,22 @@ check "advected domain: resumed probes.csv is the unbroken run's, byte for byte"
 check "advected domain: final state bitwise equal (last .vtu)" \
   cmp -s "$(last_vtu "$out/full_adv")" "$(last_vtu "$out/half_adv")"
 
+# --- with the alpha shape's memory (numerics.memory_alpha, drop_splash): the same last mesh,
+# read for its edges and contacts
+memory_case=$out/memory_case.toml
+sed 's/^spacing = 0.005$/spacing = 0.005\nmemory_alpha = 2.0\ndrop_splash = true/' "$case_file" > "$memory_case"
+run "$memory_case" -o "$out/full_mem" > "$out/full_mem.log" 2>&1
+run "$memory_case" -o "$out/half_mem" --end-time 0.037 > "$out/half_mem.log" 2>&1
+run "$memory_case" -o "$out/half_mem" --restart > "$out/resume_mem.log" 2>&1
+check "alpha memory: resumed run exits 0" [ $? -eq 0 ]
+check "alpha memory: the first step after the restart keeps tets by the last mesh's edges" \
+  [ "$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "remembered_kept") c = i }
+                NR > 1 && $2 > 0.0371 && !done { print $c; done = 1 }' "$out/half_mem/steps.csv")" -gt 0 ]
+check "alpha memory: resumed probes.csv is the unbroken run's, byte for byte" \
+  cmp -s "$out/full_mem/probes.csv" "$out/half_mem/probes.csv"
+check "alpha memory: final state bitwise equal (last .vtu)" \
+  cmp -s "$(last_vtu "$out/full_mem")" "$(last_vtu "$out/half_mem")"
+
 # --- SIGTERM, adaptive time step ---------------------------------------------------------------
 sed 's/^dt = 1e-3$/dt = 1e-3\nadaptive = true\ncourant = 0.3\ndt_max = 2e-3/' "$case_file" > "$out/adaptive.toml"
 run "$out/adaptive.toml" -o "$out/adaptive_full" > "$out/adaptive_full.log" 2>&1
