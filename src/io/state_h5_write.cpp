@@ -106,8 +106,19 @@ void write_header(const Writer& w, hid_t root, const StateHeader& h) {
     w.strings(root, "/materials", "materials", h.material_names);
 }
 
+/// Group creation properties that keep up to 64 links in the group's own object header, whose
+/// checksum turns a damaged byte there into a read error. With the default (dense storage past
+/// 8 links) the links go to a fractal heap, and HDF5's reader can free a wild pointer while it
+/// lists a damaged one (CheckpointTest.CorruptedBytesAreCaughtOrHarmless under ASan).
+Handle compact_links(const Writer& w, const std::string& path) {
+    Handle gcpl = w.make(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, path);
+    w.check(H5Pset_link_phase_change(gcpl.get(), 64, 48), path);
+    return gcpl;
+}
+
 void write_particles(const Writer& w, hid_t root, const model::ParticleCloud& cloud) {
-    Handle group = w.group(root, "particles", "/particles");
+    Handle group =
+        w.group(root, "particles", "/particles", compact_links(w, "/particles").get());
     const hid_t g = group.get();
     w.attribute(g, "/particles", "count", static_cast<std::int64_t>(cloud.size()));
     w.array(g, "/particles/position", "position", coefficients(cloud.position()), 3);
@@ -126,7 +137,7 @@ void write_particles(const Writer& w, hid_t root, const model::ParticleCloud& cl
 
 void write_solver(const Writer& w, hid_t root, std::span<const SolverArray> solver) {
     if (solver.empty()) return;
-    Handle group = w.group(root, "solver", "/solver");
+    Handle group = w.group(root, "solver", "/solver", compact_links(w, "/solver").get());
     for (const SolverArray& a : solver) {
         const auto columns = static_cast<hsize_t>(a.columns == 1 ? 0 : a.columns);
         w.array(group.get(), "/solver/" + a.name, a.name.c_str(), std::span<const real>(a.values),
@@ -137,7 +148,7 @@ void write_solver(const Writer& w, hid_t root, std::span<const SolverArray> solv
 
 void write_text(const Writer& w, hid_t root, std::span<const TextList> text) {
     if (text.empty()) return;
-    Handle group = w.group(root, "text", "/text");
+    Handle group = w.group(root, "text", "/text", compact_links(w, "/text").get());
     for (const TextList& t : text)
         w.strings(group.get(), "/text/" + t.name, t.name.c_str(), t.values);
     w.check(group.close(), "/text");
