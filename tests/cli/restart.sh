@@ -59,40 +59,33 @@ check "2 threads: probes.csv is the 1-thread run's, byte for byte" \
   cmp -s "$out/full/probes.csv" "$out/full_2/probes.csv"
 check "summary counts all steps" grep -q '"steps": 60' "$out/half/summary.json"
 
-# --- with the advected domain (numerics.advected_alpha): the checkpoint carries the last step's
-# mesh, without which the first remesh after the restart would forget it
-advected_case=$out/advected_case.toml
-# (The strong free-surface rows: the step after 0.037 s below was found with them.)
-sed 's/^spacing = 0.005$/spacing = 0.005\nadvected_alpha = 2.0\nfree_surface = "strong"/' "$case_file" > "$advected_case"
-run "$advected_case" -o "$out/full_adv" > "$out/full_adv.log" 2>&1
-# (stopped at t = 0.037 s: the step after it keeps tets by the advected domain; a restart that
-# lost the domain would not)
-run "$advected_case" -o "$out/half_adv" --end-time 0.037 > "$out/half_adv.log" 2>&1
-run "$advected_case" -o "$out/half_adv" --restart > "$out/resume_adv.log" 2>&1
-check "advected domain: resumed run exits 0" [ $? -eq 0 ]
-check "advected domain: the first step after the restart keeps tets by it" \
-  [ "$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "advected_kept") c = i }
-                NR > 1 && $2 > 0.0371 && !done { print $c; done = 1 }' "$out/half_adv/steps.csv")" -gt 0 ]
-check "advected domain: resumed probes.csv is the unbroken run's, byte for byte" \
-  cmp -s "$out/full_adv/probes.csv" "$out/half_adv/probes.csv"
-check "advected domain: final state bitwise equal (last .vtu)" \
-  cmp -s "$(last_vtu "$out/full_adv")" "$(last_vtu "$out/half_adv")"
-
-# --- with the alpha shape's memory (numerics.memory_alpha, drop_splash): the same last mesh,
-# read for its edges and contacts
-memory_case=$out/memory_case.toml
-sed 's/^spacing = 0.005$/spacing = 0.005\nmemory_alpha = 2.0\ndrop_splash = true/' "$case_file" > "$memory_case"
-run "$memory_case" -o "$out/full_mem" > "$out/full_mem.log" 2>&1
-run "$memory_case" -o "$out/half_mem" --end-time 0.037 > "$out/half_mem.log" 2>&1
-run "$memory_case" -o "$out/half_mem" --restart > "$out/resume_mem.log" 2>&1
-check "alpha memory: resumed run exits 0" [ $? -eq 0 ]
-check "alpha memory: the first step after the restart keeps tets by the last mesh's edges" \
-  [ "$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "remembered_kept") c = i }
-                NR > 1 && $2 > 0.0371 && !done { print $c; done = 1 }' "$out/half_mem/steps.csv")" -gt 0 ]
-check "alpha memory: resumed probes.csv is the unbroken run's, byte for byte" \
-  cmp -s "$out/full_mem/probes.csv" "$out/half_mem/probes.csv"
-check "alpha memory: final state bitwise equal (last .vtu)" \
-  cmp -s "$(last_vtu "$out/full_mem")" "$(last_vtu "$out/half_mem")"
+# --- with the last step's mesh in the checkpoint: without it the first remesh after the restart
+# would forget what the alpha test consults. resumed_like_unbroken LABEL TAG COLUMN NUMERICS:
+# the case with the [numerics] lines NUMERICS, run whole and stopped at t = 0.037 s and resumed
+# (the step after 0.037 s keeps tets by that mesh, counted in steps.csv COLUMN; a restart that
+# lost the mesh would not).
+resumed_like_unbroken() {
+  local label=$1 tag=$2 column=$3 numerics=$4
+  local variant=$out/${tag}_case.toml
+  sed "s/^spacing = 0.005\$/spacing = 0.005\n$numerics/" "$case_file" > "$variant"
+  run "$variant" -o "$out/full_$tag" > "$out/full_$tag.log" 2>&1
+  run "$variant" -o "$out/half_$tag" --end-time 0.037 > "$out/half_$tag.log" 2>&1
+  run "$variant" -o "$out/half_$tag" --restart > "$out/resume_$tag.log" 2>&1
+  check "$label: resumed run exits 0" [ $? -eq 0 ]
+  check "$label: the first step after the restart keeps tets by the last mesh" \
+    [ "$(awk -F, -v name="$column" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i }
+                  NR > 1 && $2 > 0.0371 && !done { print $c; done = 1 }' "$out/half_$tag/steps.csv")" -gt 0 ]
+  check "$label: resumed probes.csv is the unbroken run's, byte for byte" \
+    cmp -s "$out/full_$tag/probes.csv" "$out/half_$tag/probes.csv"
+  check "$label: final state bitwise equal (last .vtu)" \
+    cmp -s "$(last_vtu "$out/full_$tag")" "$(last_vtu "$out/half_$tag")"
+}
+# The advected domain (numerics.advected_alpha), with the strong free-surface rows: the step
+# after 0.037 s was found with them.
+resumed_like_unbroken "advected domain" adv advected_kept 'advected_alpha = 2.0\nfree_surface = "strong"'
+# The alpha shape's memory (numerics.memory_alpha, drop_splash): the same mesh, read for its
+# edges and contacts.
+resumed_like_unbroken "alpha memory" mem remembered_kept 'memory_alpha = 2.0\ndrop_splash = true'
 
 # --- SIGTERM, adaptive time step ---------------------------------------------------------------
 sed 's/^dt = 1e-3$/dt = 1e-3\nadaptive = true\ncourant = 0.3\ndt_max = 2e-3/' "$case_file" > "$out/adaptive.toml"
