@@ -57,14 +57,24 @@ Stretched stretched_sheet(const frana::mesh::AlphaShapeParams& alpha_shape) {
     return out;
 }
 
+/// A jittered cube of side L meshed once, and its kept tets captured as the last mesh.
+struct CapturedCube {
+    explicit CapturedCube(real L)
+        : cloud(ft::cube_cloud(L, h, fmo::Lattice::jittered)), mesher(ft::mesher_params(h)) {
+        domain.capture(mesher.remesh(cloud, fmo::Solids{}), cloud.position());
+    }
+    fmo::ParticleCloud cloud;
+    fm::Mesher mesher;
+    fm::AdvectedDomain domain;
+};
+
 } // namespace
 
 TEST(AdvectedDomain, HoldsTheCentroidsOfItsTetsAndNoPointOutsideTheBody) {
-    auto cloud = ft::cube_cloud(1.0, h, fmo::Lattice::jittered);
-    fm::Mesher mesher(ft::mesher_params(h));
-    const auto& mesh = mesher.remesh(cloud, fmo::Solids{});
-    fm::AdvectedDomain domain;
-    domain.capture(mesh, cloud.position());
+    CapturedCube cube(1.0);
+    auto& cloud = cube.cloud;
+    const fm::TetMesh& mesh = cube.mesher.mesh();
+    fm::AdvectedDomain& domain = cube.domain;
     const auto x = cloud.position();
     index_t outside = 0, tested = 0;
     for (index_t e : mesh.kept) {
@@ -84,11 +94,10 @@ TEST(AdvectedDomain, HoldsTheCentroidsOfItsTetsAndNoPointOutsideTheBody) {
 TEST(AdvectedDomain, FollowsTheNodesThroughARemoval) {
     // Every third node goes; the captured tets keep their places, found through any surviving
     // vertex, and a tet all of whose vertices went is found by none.
-    auto cloud = ft::cube_cloud(0.6, h, fmo::Lattice::jittered);
-    fm::Mesher mesher(ft::mesher_params(h));
-    const auto& mesh = mesher.remesh(cloud, fmo::Solids{});
-    fm::AdvectedDomain domain;
-    domain.capture(mesh, cloud.position());
+    CapturedCube cube(0.6);
+    auto& cloud = cube.cloud;
+    const fm::TetMesh& mesh = cube.mesher.mesh();
+    fm::AdvectedDomain& domain = cube.domain;
     const std::vector<Vec3> before(cloud.position().begin(), cloud.position().end());
     std::vector<char> remove(static_cast<std::size_t>(cloud.size()), 0);
     for (std::size_t i = 0; i < remove.size(); i += 3) remove[i] = 1;
@@ -137,11 +146,10 @@ TEST(AdvectedDomain, StretchingSheetKeepsTheVolumeItWasMovedTo) {
 TEST(AdvectedDomain, KnowsTheEdgesOfTheLastMeshThroughARemoval) {
     // Every edge of a kept tet is known, and no pair that no kept tet joins is; after a removal
     // the survivors' edges are found under their new indices, and a new node has none.
-    auto cloud = ft::cube_cloud(0.4, h, fmo::Lattice::jittered);
-    fm::Mesher mesher(ft::mesher_params(h));
-    const auto& mesh = mesher.remesh(cloud, fmo::Solids{});
-    fm::AdvectedDomain domain;
-    domain.capture(mesh, cloud.position());
+    CapturedCube cube(0.4);
+    auto& cloud = cube.cloud;
+    const fm::TetMesh& mesh = cube.mesher.mesh();
+    fm::AdvectedDomain& domain = cube.domain;
     std::vector<std::vector<char>> joined(static_cast<std::size_t>(cloud.size()),
                                           std::vector<char>(cloud.size(), 0));
     for (index_t e : mesh.kept) {
