@@ -10,6 +10,7 @@
 
 #include "core/Stopwatch.hpp"
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 #include "gis/bodies.hpp"
 #include "gis/crs.hpp"
 #include "gis/flood_fill.hpp"
@@ -18,6 +19,7 @@
 #include "gis/raster.hpp"
 #include "gis/vector.hpp"
 #include "model/flags.hpp"
+#include "model/seeding.hpp"
 
 namespace frana::gis {
 
@@ -85,6 +87,8 @@ NodeGrid node_grid(const Context& c, const std::string& wkt, const RasterInfo& d
                fmt::format("{} m gives {:.3g} nodes on the area of interest", h, nx * ny),
                fmt::format("at most {:.0e} grid nodes: a larger spacing or a smaller area",
                            max_grid_nodes));
+    // The grid's rasters are read before the bodies are known: its basal nodes alone must fit.
+    check_memory_budget({nx * ny * h * h, 0}, h, c.case_file(), model::spacing_key(c.spec()));
     return {wkt, box[0], box[1], h, static_cast<index_t>(nx), static_cast<index_t>(ny)};
 }
 
@@ -171,6 +175,23 @@ void build_walls_and_reservoirs(const Context& c, PreparedCase& p, Stages& s) {
         for (std::size_t n = 0; n < grid.size(); ++n)
             if (b.wet[n] != 0) p.reservoir_of_node[n] = static_cast<index_t>(r);
     }
+}
+
+/// What the grid, the releases and the reservoirs ask of the spacing, before any node is made:
+/// a basal node per grid node, a column of particles per release and reservoir cell.
+NodeDemand node_demand(const Context& c, const PreparedCase& p, const Stages& s) {
+    const NodeGrid& grid = p.grid;
+    const double cell = grid.h * grid.h;
+    NodeDemand d;
+    for (std::size_t n = 0; n < grid.size(); ++n) {
+        if (p.aoi[n] != 0) d.area += cell;
+        for (const auto& t : s.thickness)
+            if (t[n] > 0) d.volume += cell * t[n];
+        for (std::size_t r = 0; r < s.basins.size(); ++r)
+            if (s.basins[r].wet[n] != 0)
+                d.volume += cell * std::max(0.0, c.gis().reservoirs[r].level - s.ground[n]);
+    }
+    return d;
 }
 
 /// Particles of the releases between the sliding surface and the DEM.
@@ -276,6 +297,7 @@ PreparedCase prepare_case(const model::CaseSpec& spec) {
     phase("releases");
     build_walls_and_reservoirs(c, p, s);
     phase("walls and reservoirs");
+    check_memory_budget(node_demand(c, p, s), p.grid.h, c.case_file(), model::spacing_key(spec));
     const NodeGrid& grid = p.grid;
     p.data.terrain = model::HeightField(0, 0, grid.h, grid.nx, grid.ny, s.terrain);
     p.data.sliding_surface = model::HeightField(0, 0, grid.h, grid.nx, grid.ny, s.sliding);

@@ -16,6 +16,7 @@
 #include "core/Stopwatch.hpp"
 #include "core/error.hpp"
 #include "core/exit_codes.hpp"
+#include "core/memory_budget.hpp"
 #include "core/parallel.hpp"
 #include "frana/version.hpp"
 #include "io/atomic_file.hpp"
@@ -222,6 +223,10 @@ int info(const std::filesystem::path& case_file, const CommonOptions& options) {
     fmt::print("  {:<12} {} nodes ({} active)\n", "wall", nodes.wall, nodes.wall_active);
     fmt::print("  {:<12} {} nodes ({} active)\n", "basal", nodes.basal, nodes.basal_active);
     fmt::print("  free surface {}, isolated {}\n", nodes.free_surface, nodes.isolated);
+    const MemoryLimit memory = memory_limit();
+    fmt::print("memory: an estimated {} at peak for these nodes and this mesh; {} is {}\n",
+               memory_text(estimated_peak_bytes(s.cloud.size(), m.tessellated_nodes)),
+               memory.source, memory_text(memory.bytes));
     fmt::print("mesh: {} nodes tessellated, {} Delaunay tets, {} kept tets\n", m.tessellated_nodes,
                m.tets.size(), m.kept_count());
     fmt::print("  dropped: {} too large (R > alpha h), {} wall/basal only, {} in a solid, {} "

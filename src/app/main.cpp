@@ -2,6 +2,7 @@
 // into one line on stderr and a non-zero exit code.
 #include <cstdio>
 #include <exception>
+#include <new>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -11,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/exit_codes.hpp"
 #include "core/memory.hpp"
+#include "core/memory_budget.hpp"
 #include "core/stop_signal.hpp"
 #include "frana/version.hpp"
 #include "gis/crs.hpp"
@@ -113,6 +115,16 @@ int main(int argc, char** argv) {
         return report("", e, frana::exit_code::diverged);
     } catch (const frana::OutputFailure& e) {
         return report("", e, frana::exit_code::output_failed);
+    } catch (const std::bad_alloc&) {
+        // The memory guard estimates before seeding (core/memory_budget.hpp); a run can still
+        // outgrow it (a mass spreading into many more tets, another process taking memory).
+        const frana::MemoryLimit limit = frana::memory_limit();
+        std::fprintf(stderr,
+                     "frana: out of memory at a peak of %s (%s now %s): a larger spacing, a "
+                     "smaller domain or more memory\n",
+                     frana::memory_text(frana::peak_resident_bytes()).c_str(), limit.source.c_str(),
+                     frana::memory_text(limit.bytes).c_str());
+        return internal;
     } catch (const std::exception& e) {
         return report("internal error: ", e, internal);
     }

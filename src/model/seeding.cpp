@@ -168,8 +168,54 @@ Solids case_solids(const CaseSpec& spec) {
     return {spec.walls, std::move(surfaces), 1e-6 * spec.numerics.spacing};
 }
 
+namespace {
+
+struct WallArea {
+    real operator()(const BoxWall& w) const {
+        const Vec3 e = w.box.hi - w.box.lo;
+        const real top = e.x() * e.y();
+        return 2 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x()) - (w.open_top ? top : 0);
+    }
+    real operator()(const PlaneWall& w) const { return (w.hi[0] - w.lo[0]) * (w.hi[1] - w.lo[1]); }
+    real operator()(const MeshWall& w) const { return w.surface->area(); }
+    real operator()(const HeightFieldSurface& s) const {
+        // Two triangles per grid cell; cells with a corner outside the field (NaN) add none.
+        const HeightField& f = *s.field;
+        const real d = f.spacing();
+        real a = 0;
+        for (index_t j = 0; j + 1 < f.ny(); ++j)
+            for (index_t i = 0; i + 1 < f.nx(); ++i) {
+                const Vec3 p00(0, 0, f.node(i, j)), p10(d, 0, f.node(i + 1, j)),
+                    p01(0, d, f.node(i, j + 1)), p11(d, d, f.node(i + 1, j + 1));
+                const real cell = 0.5 * ((p10 - p00).cross(p11 - p00).norm() +
+                                         (p11 - p00).cross(p01 - p00).norm());
+                if (std::isfinite(cell)) a += cell;
+            }
+        return a;
+    }
+    real operator()(const GisSurface&) const { return 0; }
+};
+
+} // namespace
+
+NodeDemand node_demand(const CaseSpec& spec) {
+    NodeDemand d;
+    for (const Wall& w : spec.walls) d.area += std::visit(WallArea{}, w.geometry);
+    for (const SlidingSurface& s : spec.basal) d.area += std::visit(WallArea{}, s.geometry);
+    for (const Block& b : spec.blocks) d.volume += volume(b.shape);
+    return d;
+}
+
+std::string spacing_key(const CaseSpec& spec) {
+    for (const Resolution& r : spec.resolutions)
+        if (r.name == spec.resolution && r.spacing)
+            return fmt::format("resolution.{}.spacing", r.name);
+    return spec.gis ? "gis.spacing" : "numerics.spacing";
+}
+
 ParticleCloud seed_particles(const CaseSpec& spec) {
     const real h = spec.numerics.spacing;
+    check_memory_budget(node_demand(spec), h, spec.file.string(), spacing_key(spec));
     ParticleCloud cloud;
     const Solids solids = case_solids(spec);
     const real tol = solids.tolerance();

@@ -12,6 +12,9 @@
 //    existing node (the wall and basal nodes serve there), and none inside an earlier block.
 // The [gis] sliding surface (GisSurface) has no geometry here and is left out; `frana prepare`
 // builds its nodes.
+#include <string>
+
+#include "core/memory_budget.hpp"
 #include "model/CaseSpec.hpp"
 #include "model/ParticleCloud.hpp"
 
@@ -21,7 +24,17 @@ namespace frana::model {
 inline constexpr real seeding_clearance = 0.5;
 
 /// Builds the cloud; throws InputError naming block[i] when a block ends up with no particle.
+/// Before any node is made it checks the case against the memory budget (core/memory_budget.hpp)
+/// and throws InputError naming the spacing's key when it would not fit.
 ParticleCloud seed_particles(const CaseSpec& spec);
+
+/// What the case's geometry asks of the spacing: the area of its walls and sliding surfaces and
+/// the volume of its blocks, as declared (before clipping). The [gis] surface is left out.
+NodeDemand node_demand(const CaseSpec& spec);
+
+/// Where the case's spacing was set, for messages: "resolution.NAME.spacing", "gis.spacing" or
+/// "numerics.spacing".
+std::string spacing_key(const CaseSpec& spec);
 
 /// The solids of a case: its walls and its sliding surfaces (in the order of CaseSpec::basal,
 /// GisSurface ones left out), with the geometric tolerance the mesher uses.

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/memory_budget.hpp"
 #include "frana/version.hpp"
 #include "io/atomic_file.hpp"
 
@@ -33,6 +34,7 @@ RunSummary RunSummary::of(const RunState& state, std::vector<real> volume_end,
     s.restarts = state.restarts;
     s.retries = state.retries;
     s.checkpoint_time = state.checkpoint_time;
+    s.peak_resident_bytes = frana::peak_resident_bytes();
     return s;
 }
 
@@ -64,6 +66,10 @@ void write_summary(const std::filesystem::path& file, const model::CaseSpec& spe
     j["threads"] = threads;
     j["wall_seconds"] = s.wall_seconds;
     j["us_per_node_step"] = s.us_per_node_step();
+    // Per active node, as us_per_node_step; the memory guard's figure is per node of the whole
+    // cloud (core/memory_budget.hpp).
+    j["memory"] = {{"peak_resident_bytes", s.peak_resident_bytes},
+                   {"bytes_per_node", s.nodes_max > 0 ? s.peak_resident_bytes / s.nodes_max : 0.0}};
     j["timings"] = {{"tessellation", s.timings.tessellation},
                     {"assembly", s.timings.assembly},
                     {"solve", s.timings.solve},

@@ -36,6 +36,8 @@ struct RunSummary {
     index_t restarts = 0;             ///< times the run was resumed
     index_t retries = 0; ///< steps taken again at half the dt (since this process started)
     std::optional<real> checkpoint_time; ///< time of the last checkpoint written or kept
+    /// Peak resident memory of this process, bytes (a resumed run: of the process that resumed).
+    double peak_resident_bytes = 0;
 
     /// The summary of a run in `state` whose kept volume per material on its last mesh is
     /// `volume_end`, with `flying_end` in its isolated particles.

@@ -8,6 +8,7 @@ work=$2
 rm -rf "$work" && mkdir -p "$work"
 failures=0
 cases=0
+sanitized=${ASAN_OPTIONS:+yes} # `make asan` sets ASAN_OPTIONS
 
 good_case() {
   cat <<'TOML'
@@ -29,7 +30,11 @@ TOML
 # check NAME EXPECTED_WORDS SED_EXPRESSION_OR_EXTRA_TEXT
 check() {
   local name=$1 words=$2 file="$work/$1.toml" out="$work/out_$1"
-  "$frana" prepare "$file" -o "$out" >"$work/$name.stdout" 2>"$work/$name.stderr"
+  # Every case runs under an address-space limit (8 GiB unless the case sets one), so that a
+  # guard that fails shows as a failed check, not as a machine out of memory; not under the
+  # sanitizers, whose shadow memory takes terabytes of address space.
+  (if [ -z "$sanitized" ]; then ulimit -v "${limit_address_space:-8388608}"; fi
+   exec "$frana" prepare "$file" -o "$out") >"$work/$name.stdout" 2>"$work/$name.stderr"
   local code=$? lines problems=()
   lines=$(wc -l <"$work/$name.stderr")
   [ $code -eq 1 ] || problems+=("exit code $code, expected 1")
@@ -65,6 +70,14 @@ good_case | sed 's/density = 1000/density = "heavy"/' >"$work/wrong_type.toml"
 check wrong_type "material[1].density"
 { good_case; printf '[[probe]]\nname = "front"\nkind = "front"\nmaterial = "sand"\n'; } >"$work/probe_material.toml"
 check probe_material "probe[1].material sand"
+# The memory guard (core/memory_budget.hpp): 10^12 particles are refused before any is made,
+# whatever the machine; 1.2 million fit this machine but not a 1 GiB address space.
+good_case | sed 's/spacing = 0.1/spacing = 1e-5/; s/\[1, 1, 1\]\]/[0.1, 0.1, 0.1]]/' >"$work/too_many_particles.toml"
+check too_many_particles "numerics.spacing 1e+12 nodes at least"
+good_case | sed 's/spacing = 0.1/spacing = 0.01/' >"$work/beyond_ulimit.toml"
+if [ -z "$sanitized" ]; then
+  limit_address_space=1048576 check beyond_ulimit "numerics.spacing ulimit -v at least"
+fi
 printf '[case\nname = "t"\n' >"$work/syntax.toml"
 check syntax "invalid TOML"
 check missing_file "cannot read"

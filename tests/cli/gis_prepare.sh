@@ -131,7 +131,8 @@ check "run completed" grep -q '"status": "completed"' "$work/run/summary.json"
 bad() { # bad NAME WORDS CASE_TEXT
   local name=$1 words=$2 file="$work/$1.toml" o="$work/out_$1" ok=true
   printf '%s\n' "$3" > "$file"
-  "$frana" prepare "$file" -o "$o" > /dev/null 2> "$work/$name.stderr"
+  (if [ -n "${limit_address_space:-}" ]; then ulimit -v "$limit_address_space"; fi
+   exec "$frana" prepare "$file" -o "$o") > /dev/null 2> "$work/$name.stderr"
   [ $? -eq 1 ] || ok=false
   [ "$(wc -l < "$work/$name.stderr")" -eq 1 ] || ok=false
   grep -qF -- "$file" "$work/$name.stderr" || ok=false
@@ -149,4 +150,13 @@ bad seed_outside "gis.reservoir[1].seed: the seed" "$(case_text "$good" | sed 's
 bad aoi_outside "gis.aoi: the area of interest" "$(case_text "$good" | sed 's/aoi = \[600005, 5100005, 600395, 5100295\]/aoi = [700000, 5100000, 700400, 5100300]/')"
 bad unknown_key "gis.spacng: unknown key" "$(case_text "$good" | sed 's/^spacing = 5$/spacing = 5\nspacng = 5/')"
 bad spacing_mismatch "numerics.spacing: 4 differs from gis.spacing = 5" "$(case_text "$good" | sed 's/^\[gis\]$/[numerics]\nspacing = 4\n[gis]/')"
+# The memory guard, at its two stages, under an address-space limit (not under the sanitizers,
+# whose shadow memory takes terabytes of it): 11 million grid nodes before the DEM is
+# resampled, then the grid and the bodies' columns before any node is made.
+if [ -z "${ASAN_OPTIONS:-}" ]; then
+  limit_address_space=4194304 bad memory_grid "gis.spacing: 0.1 m asks for about 1.13e+07 nodes" \
+    "$(case_text "$good" | sed 's/^spacing = 5$/spacing = 0.1/')"
+  limit_address_space=1048576 bad memory_bodies "gis.spacing: 1 m asks for about" \
+    "$(case_text "$good" | sed 's/^spacing = 5$/spacing = 1/')"
+fi
 checks_done

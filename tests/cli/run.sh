@@ -19,7 +19,8 @@ check "no .part or temporary file left" \
   [ "$(find "$out/couette" -name '*.part' -o -name '.*.tmp.*' | wc -l)" -eq 0 ]
 check "probes.csv header" grep -qx 'time,V,F_lid.x,F_lid.y,F_lid.z' <(head -1 "$out/couette/probes.csv")
 check "probes.csv one row per step plus t = 0" [ "$(wc -l < "$out/couette/probes.csv")" -eq 12 ]
-for key in case version status end_time steps nodes_max wall_seconds us_per_node_step timings \
+for key in case version status end_time steps nodes_max wall_seconds us_per_node_step memory \
+           peak_resident_bytes bytes_per_node timings \
            volume_start volume_end probes warnings; do
   check "summary.json has $key" grep -q "\"$key\"" "$out/couette/summary.json"
 done
