@@ -15,7 +15,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/Stopwatch.hpp"
 #include "core/error.hpp"
+#include "mesh/insertion_choice.hpp"
 
 namespace frana::mesh {
 
@@ -185,6 +187,7 @@ struct Tessellator::Impl {
     std::unique_ptr<ParallelDelaunay> parallel;
     std::unique_ptr<ParallelDelaunay::Lock_data_structure> locks;
     Renumbering renumbering;
+    InsertionChoice choice;
 };
 
 Tessellator::Tessellator() : impl_(std::make_unique<Impl>()) {}
@@ -197,12 +200,15 @@ void Tessellator::tessellate(std::span<const Vec3> points, std::span<const index
     check_input(points, ids);
     auto input = to_cgal(points, ids);
     mesh.tessellated_nodes = static_cast<index_t>(ids.size());
-    if (threads <= 1) {
+    const bool parallel = threads > 1 && impl_->choice.parallel();
+    Stopwatch clock;
+    if (!parallel) {
         if (!impl_->sequential) impl_->sequential = std::make_unique<SequentialDelaunay>();
         impl_->sequential->clear();
         // Range insertion sorts the points along a Hilbert curve first.
         impl_->sequential->insert(input.begin(), input.end());
         extract(*impl_->sequential, points, ids, mesh);
+        if (threads > 1) impl_->choice.record(false, clock.seconds(), ids.size());
         canonical_order(mesh, points.size(), impl_->renumbering);
         return;
     }
@@ -216,7 +222,12 @@ void Tessellator::tessellate(std::span<const Vec3> points, std::span<const index
     impl_->parallel = std::make_unique<ParallelDelaunay>(K(), impl_->locks.get());
     impl_->parallel->insert(input.begin(), input.end());
     extract(*impl_->parallel, points, ids, mesh);
+    impl_->choice.record(true, clock.seconds(), ids.size());
     canonical_order(mesh, points.size(), impl_->renumbering);
+}
+
+long Tessellator::sequential_insertions() const {
+    return impl_->choice.sequential_calls();
 }
 
 } // namespace frana::mesh

@@ -119,7 +119,8 @@ TEST(Delaunay, TheSameTetsInTheSameOrderWhateverTheThreadsAndTheInsertionOrder) 
             }
         }
         std::reverse(ids.begin(), ids.end());
-        for (int threads : {1, 2, 2}) {
+        for (int threads :
+             {1, 2, 2, 2, 2}) { // the third call on two threads times the sequential insertion
             fm::TetMesh m;
             t.tessellate(x, ids, threads, m);
             EXPECT_EQ(m.tets, reference.tets) << threads << " thread(s)";
