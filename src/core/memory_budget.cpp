@@ -42,7 +42,20 @@ double file_number(const std::string& file) {
     return x;
 }
 
-/// What the cgroup of this process still allows, bytes (-1: no limit found).
+/// The value of `key` in a cgroup's memory.stat ("key value" lines, bytes); -1 if absent.
+double stat_bytes(const std::string& file, const std::string& key) {
+    std::ifstream in(file);
+    std::string name;
+    double value = 0;
+    while (in >> name >> value)
+        if (name == key) return value;
+    return -1;
+}
+
+/// What the cgroup of this process still allows, bytes (-1: no limit found). Its usage counts
+/// the page cache, which the kernel reclaims before it refuses memory: only the anonymous
+/// memory (memory.stat's anon, or total_rss in v1) is taken off the limit, as MemAvailable
+/// does for the whole machine.
 double cgroup_headroom() {
     // v2: "0::/path" in /proc/self/cgroup, the files under /sys/fs/cgroup/path.
     std::ifstream in("/proc/self/cgroup");
@@ -51,14 +64,18 @@ double cgroup_headroom() {
         if (line.rfind("0::", 0) == 0) {
             const std::string dir = "/sys/fs/cgroup" + line.substr(3);
             const double max = file_number(dir + "/memory.max");
-            const double used = file_number(dir + "/memory.current");
-            if (max > 0 && max < unlimited) return max - std::max(0.0, used);
+            if (!(max > 0 && max < unlimited)) continue;
+            double used = stat_bytes(dir + "/memory.stat", "anon");
+            if (used < 0) used = file_number(dir + "/memory.current");
+            return max - std::max(0.0, used);
         }
     // v1: the memory controller's own hierarchy.
-    const double max = file_number("/sys/fs/cgroup/memory/memory.limit_in_bytes");
-    const double used = file_number("/sys/fs/cgroup/memory/memory.usage_in_bytes");
-    if (max > 0 && max < unlimited) return max - std::max(0.0, used);
-    return -1;
+    const std::string dir = "/sys/fs/cgroup/memory";
+    const double max = file_number(dir + "/memory.limit_in_bytes");
+    if (!(max > 0 && max < unlimited)) return -1;
+    double used = stat_bytes(dir + "/memory.stat", "total_rss");
+    if (used < 0) used = file_number(dir + "/memory.usage_in_bytes");
+    return max - std::max(0.0, used);
 }
 
 /// The address-space limit (ulimit -v) less what this process has mapped (-1: none).

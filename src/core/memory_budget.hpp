@@ -55,7 +55,7 @@ struct MemoryLimit {
 };
 
 /// The least of the system's available memory (/proc/meminfo), the cgroup's limit less its
-/// usage (v2 or v1) and the address-space limit (RLIMIT_AS) less this process's size.
+/// anonymous memory (v2 or v1) and the address-space limit (RLIMIT_AS) less this process's size.
 [[nodiscard]] MemoryLimit memory_limit();
 
 /// Peak resident set size of this process so far, bytes (0 if the system does not say).
