@@ -117,8 +117,7 @@ Handle compact_links(const Writer& w, const std::string& path) {
 }
 
 void write_particles(const Writer& w, hid_t root, const model::ParticleCloud& cloud) {
-    Handle group =
-        w.group(root, "particles", "/particles", compact_links(w, "/particles").get());
+    Handle group = w.group(root, "particles", "/particles", compact_links(w, "/particles").get());
     const hid_t g = group.get();
     w.attribute(g, "/particles", "count", static_cast<std::int64_t>(cloud.size()));
     w.array(g, "/particles/position", "position", coefficients(cloud.position()), 3);

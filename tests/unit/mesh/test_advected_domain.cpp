@@ -178,7 +178,8 @@ TEST(AdvectedDomain, KnowsTheEdgesOfTheLastMeshThroughARemoval) {
         for (index_t b = a + 1; b < static_cast<index_t>(joined.size()); ++b)
             wrong += domain.has_edge(new_index[a], new_index[b]) != (joined[a][b] != 0);
     EXPECT_EQ(wrong, 0);
-    for (index_t a = 0; a + 1 < cloud.size(); ++a) EXPECT_FALSE(domain.has_edge(a, cloud.size() - 1));
+    for (index_t a = 0; a + 1 < cloud.size(); ++a)
+        EXPECT_FALSE(domain.has_edge(a, cloud.size() - 1));
 }
 
 TEST(AdvectedDomain, StretchingSheetKeepsItsVolumeByTheLastMeshsEdges) {
@@ -205,10 +206,10 @@ TEST(AlphaShape, SplashVelocitiesAreThoseThatOpenATetIncoherently) {
     const Vec3 c = 0.25 * (x[0] + x[1] + x[2] + x[3]);
     std::array<Vec3, 4> out, in, body, jet;
     for (int i = 0; i < 4; ++i) {
-        out[i] = x[i] - c;                          // thrown apart from the centre
-        in[i] = c - x[i];                           // drawn together
+        out[i] = x[i] - c;                           // thrown apart from the centre
+        in[i] = c - x[i];                            // drawn together
         body[i] = Vec3(2, 0, -1) + 0.1 * (x[i] - c); // one body, slightly spreading
-        jet[i] = Vec3(0, 0, 1 + 3 * x[i].z());      // stretched along its axis: speeds 1 and 4
+        jet[i] = Vec3(0, 0, 1 + 3 * x[i].z());       // stretched along its axis: speeds 1 and 4
     }
     // The volume rate is that of the linear field: divergence 3 / 0.3 / 3 times the volume.
     const real v = fm::signed_volume(x[0], x[1], x[2], x[3]);
