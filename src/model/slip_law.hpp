@@ -7,6 +7,7 @@
 // sigma_n the normal stress on the surface. h_slip = 0 is no-slip (the solver holds such nodes
 // at rest instead). The laws of a case are given per surface and material ([[basal]].slip,
 // model::SlipLaw); this file evaluates them.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -38,16 +39,16 @@ basal_slip_table(const std::vector<SlidingSurface>& surfaces, const MaterialTabl
     return x > 1e-12 ? -std::expm1(-x) / u : N_slip;
 }
 
-/// The normal stress sigma_n the friction threshold rests on: the pressure p (not below 0),
-/// and at a node on the free surface (p = 0 there by the pressure's Dirichlet condition: the
-/// rim of a mass, a sheet a particle or two thick) at least the weight the particles touching
-/// it rest on it with, `contact_weight` (kg) times the normal gravity |g.n| over the node's
-/// tributary area.
-[[nodiscard]] inline real basal_normal_stress(real p, bool free_surface, real contact_weight,
-                                              real normal_gravity, real area) {
-    real sigma = std::max(p, 0.0);
-    if (free_surface && area > 0) sigma = std::max(sigma, contact_weight * normal_gravity / area);
-    return sigma;
+/// The normal stress sigma_n the friction threshold rests on: the compressive normal traction
+/// the mass exerts on the surface at a basal node, the pressure the momentum predictor carries
+/// there plus the no-flux penalty's reaction per unit area (-penalty v.n, with v.n < 0 where the
+/// mass presses on the surface), not below 0. The reaction holds what the pressure alone leaves
+/// out: the viscous and frictional normal stress, which under a stiff or slowly shearing mass
+/// carries most of its weight, and the weight resting on the rim of a mass, where the free
+/// surface makes p small. Summed over the basal nodes under a mass at rest or sliding it is the
+/// mass's normal weight.
+[[nodiscard]] inline real basal_normal_stress(real pressure, real reaction) {
+    return std::max(pressure + reaction, 0.0);
 }
 
 /// 1/beta~ (Pa s/m): the tangential traction per unit slip velocity of a law whose viscous

@@ -106,45 +106,10 @@ void EulerianNodes::classify(const model::ParticleCloud& cloud, StepState& state
         // area of a lattice cell of the spacing.
         b.area = cloud.area()[node] > 0 ? cloud.area()[node] : h * h;
         b.surface = static_cast<index_t>(surface);
+        b.normal_velocity = b.n.dot(cloud.velocity()[node]);
         slot_[eq] = static_cast<index_t>(nodes_.size());
         nodes_.push_back(b);
     }
-}
-
-/// On a sheet one particle thick the contact weight is the sheet's weight; under a thicker
-/// mass, the first layer's, below what p gives there. Without it the friction threshold of a
-/// basal node on the free surface was zero: the rim of a sand block held by phi_b = 30 deg on a
-/// 20 deg slope ran off downslope as a sheet at 0.5 m/s (tests/verification/test_basal_slip.cpp).
-void EulerianNodes::weigh_contacts(const model::ParticleCloud& cloud, const StepState& state,
-                                   const model::MaterialTable& materials) {
-    if (nodes_.empty()) return;
-    const index_t n = state.size();
-    const auto is_basal = [&](index_t eq) {
-        return cloud.has(state.dofs.node(eq), model::NodeFlag::basal);
-    };
-    contacts_.assign(static_cast<std::size_t>(n), 0);
-    parallel_for(n, [&](index_t eq) {
-        if (state.fixed[eq]) return;
-        int c = 0;
-        for (index_t slot : state.pattern.row_slots(eq))
-            for (index_t other : state.pattern.tet_equations(slot / 4))
-                c += is_basal(other) ? 1 : 0;
-        contacts_[eq] = c;
-    });
-    const auto volume = cloud.volume();
-    const auto mat = cloud.material();
-    parallel_for(size(), [&](index_t b) {
-        EulerianNode& node = nodes_[b];
-        node.contact_weight = 0;
-        if (node.wall) return;
-        for (index_t slot : state.pattern.row_slots(node.eq))
-            for (index_t other : state.pattern.tet_equations(slot / 4)) {
-                if (state.fixed[other] || contacts_[other] == 0) continue;
-                const index_t particle = state.dofs.node(other);
-                node.contact_weight +=
-                    materials[mat[particle]].density * volume[particle] / contacts_[other];
-            }
-    });
 }
 
 void EulerianNodes::update_blocks(const StepState& state, const ElementStates& elements,
@@ -195,11 +160,22 @@ void EulerianNodes::update_blocks(const StepState& state, const ElementStates& e
         }
         viscous /= pairs;
         tan_phi /= pairs;
+        // The normal traction of the predictor's equation: p^n, which the predictor carries
+        // (the iterate's p in the non-incremental form, whose predictor has none), plus the
+        // penalty's reaction.
         const real normal_stress = model::basal_normal_stress(
-            state.p[eq], state.free_surface[eq] != 0, node.contact_weight,
-            std::abs(params.gravity.dot(node.n)), node.area);
+            params.incremental ? state.p_old[eq] : state.p[eq], -penalty * node.normal_velocity);
         const real slip = model::slip_coefficient(viscous, normal_stress, tan_phi, ns, u);
         node.block = node.area * (penalty * nn + slip * (Eigen::Matrix3d::Identity() - nn));
+    });
+}
+
+/// In a step's first iteration the reaction is the last step's: the node's velocity in the cloud
+/// is the last iterate, whose normal part the correction leaves as the predictor made it.
+void EulerianNodes::record_reactions(const StepState& state) {
+    parallel_for(size(), [&](index_t b) {
+        EulerianNode& node = nodes_[b];
+        node.normal_velocity = node.n.dot(at(state.v_pred, node.eq));
     });
 }
 

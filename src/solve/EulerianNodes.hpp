@@ -4,8 +4,8 @@
 // material passing over them (docs/design.md section 4, seed 5.18-5.39). Here:
 // - which of the step's fixed nodes are Eulerian (the others are Dirichlet: no-slip basal
 //   nodes, walls), with their normal, tributary area and the directions they hold (v.n = 0);
-// - the weight of the particles resting on each basal node (the friction threshold's normal
-//   stress at the rim of a mass);
+// - the normal traction the mass exerts on each basal node (the friction threshold's normal
+//   stress): the pressure plus the no-flux penalty's reaction;
 // - each node's 3x3 block of the momentum predictor, K_slip = A [(1/eps) n n^T +
 //   (1/beta~) (I - n n^T)] (the slip law: model/slip_law.hpp), from the Picard iterate;
 // - the semi-Lagrangian transport of their velocity, (v.grad) v, which the Lagrangian scheme
@@ -38,15 +38,17 @@ struct EulerianNode {
     bool wall = false;   ///< a node of a free-slip wall: no tangential traction
     Eigen::Matrix3d block = Eigen::Matrix3d::Zero(); ///< K_slip of the iteration
     Vec3 convection = Vec3::Zero(); ///< (grad v) v of the iterate: K_c v per unit mass
-    real contact_weight = 0;        ///< mass of the particles resting on it, kg
+    /// v.n of the last momentum solve at the node (in a step's first iteration the last
+    /// step's, from the cloud): the no-flux penalty's reaction is -penalty v.n per unit area.
+    real normal_velocity = 0;
 };
 
 struct SlipParams {
     real regularisation = 1000;      ///< N of the rheologies, s
     real slip_regularisation = 1000; ///< N_slip of the friction threshold, s/m
     real penalty = 1e7;              ///< 1/eps of the no-flux penalty, Pa s/m
+    bool incremental = true;         ///< the predictor carries p^n (the normal stress's pressure)
     bool basal_convection = false;   ///< K_c of seed 5.28 instead of the transport
-    Vec3 gravity{0, 0, -9.81};
 };
 
 class EulerianNodes {
@@ -60,17 +62,14 @@ public:
     /// Classifies the step's basal and free-slip wall nodes: slipping ones become Eulerian
     /// nodes, no-slip ones Dirichlet (state.dirichlet, velocity 0). h: the node spacing.
     void classify(const model::ParticleCloud& cloud, StepState& state, real h);
-    /// EulerianNode::contact_weight of every slipping basal node: each moving node that shares
-    /// a kept tet with a basal node spreads its mass rho V_b over the basal nodes it touches,
-    /// in proportion to the tets it shares with each.
-    void weigh_contacts(const model::ParticleCloud& cloud, const StepState& state,
-                        const model::MaterialTable& materials);
     /// v^n of each Eulerian node becomes the velocity at its departure point x - dt v^n on the
     /// wetted surface faces around it (state.v_old and v_iter).
     void transport(const model::ParticleCloud& cloud, const mesh::TetMesh& mesh, StepState& state);
     /// K_slip (and K_c) of every node from the iterate of `state` and the elements.
     void update_blocks(const StepState& state, const ElementStates& elements,
                        const SlipParams& params);
+    /// EulerianNode::normal_velocity from the iteration's momentum predictor (state.v_pred).
+    void record_reactions(const StepState& state);
     /// Caps each node's speed at the fastest moving node it shares a kept tet with; returns
     /// how many were capped.
     index_t cap_speeds(StepState& state) const;
@@ -91,7 +90,6 @@ private:
     const std::vector<std::vector<model::BasalSlip>>& slip_; ///< [surface][material]
     std::vector<EulerianNode> nodes_;
     std::vector<index_t> slot_;                    ///< per equation: index into nodes_
-    std::vector<int> contacts_;                    ///< per equation: (tet, basal vertex) pairs
     std::vector<index_t> star_start_, star_faces_; ///< surface faces around each node
     std::vector<Vec3> transported_;
 };

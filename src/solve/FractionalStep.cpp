@@ -96,7 +96,6 @@ void FractionalStep::prepare_iterations(const model::ParticleCloud& cloud,
     StepState& s = state_;
     const index_t n = s.size();
     eulerian_.classify(cloud, s, mesh.h);
-    eulerian_.weigh_contacts(cloud, s, materials_);
     new_nodes_.carry_state(cloud, s, eulerian_);
     if (!params_.basal_convection) eulerian_.transport(cloud, mesh, s);
     momentum_.build(s, eulerian_);
@@ -132,11 +131,12 @@ bool FractionalStep::iterate(const model::ParticleCloud& cloud, int it, StepRepo
                      {params_.regularisation, stabilised_ ? params_.stabilisation : 0.0});
     eulerian_.update_blocks(s, elements_,
                             {params_.regularisation, params_.slip_regularisation, params_.penalty,
-                             params_.basal_convection, params_.gravity});
+                             params_.incremental, params_.basal_convection});
     assemble_systems(s, elements_, eulerian_, constraints_, params_.gravity, momentum_, pressure_);
     report.assembly_seconds += clock.seconds();
 
     predict(it, report);
+    eulerian_.record_reactions(s);
 
     clock.restart();
     Stopwatch solve_clock;

@@ -355,6 +355,72 @@ TEST(BasalFriction, HoldsAMassWhereTheSlopeIsBelowTheBasalFrictionAngle) {
     EXPECT_GT(slides.x() - stuck.x(), 5 * h);
 }
 
+/// A stiff frictional block (phi = 60 deg, mu = 1e4 Pa s: it slides as one piece) 10 x 6 x 4
+/// spacings on a plane inclined theta (tilted gravity), with a pure Coulomb base (h_slip = 1e6 m,
+/// so the viscous part of the law is nil): its centroid moves by 1/2 g (sin theta - cos theta
+/// tan phi_b) t^2. Returns the displacement after 0.5 s over that.
+real sliding_block_ratio(real theta_deg, real phi_b) {
+    const real h = 0.01, theta = theta_deg * std::numbers::pi / 180, t = 0.5;
+    const std::string name = fmt::format("sliding_block_{}_{}", theta_deg, phi_b);
+    const std::string text =
+        fmt::format(R"(
+gravity = [{0}, 0.0, {1}]
+[case]
+name = "{2}"
+[time]
+end = {3}
+dt = 1e-3
+adaptive = true
+dt_max = 2e-3
+[output]
+every = {3}
+vtk = false
+[numerics]
+spacing = {4}
+[[material]]
+name = "rock"
+model = "frictional"
+density = 2000
+viscosity = 1e4
+friction_angle = 60
+[[block]]
+material = "rock"
+box = [[0.1, 0.05, 0.0], [0.2, 0.11, 0.04]]
+[[basal]]
+plane = {{point = [0, 0, 0], normal = [0, 0, 1]}}
+extent = [[0, 0], [2.0, 0.16]]
+slip = [{{material = "rock", h_slip = 1e6, friction_angle = {5}}}]
+)",
+                    9.81 * std::sin(theta), -9.81 * std::cos(theta), name, t, h, phi_b);
+    auto run = run_case(write_case(name, text), name);
+    const real moved = centroid(run.cloud()).x() - centroid(run.initial).x();
+    const real coulomb =
+        0.5 * 9.81 *
+        (std::sin(theta) - std::cos(theta) * std::tan(phi_b * std::numbers::pi / 180)) * t * t;
+    std::printf("sliding block, theta = %.0f, phi_b = %.0f deg: %.4f m in %.1f s, Coulomb %.4f m "
+                "(%+.1f %%), volume %+.2f %%\n",
+                theta_deg, phi_b, moved, t, coulomb, 100 * (moved / coulomb - 1),
+                100 * run.volume_change());
+    return moved / coulomb;
+}
+
+/// The basal friction of a mass sliding with its whole base at the threshold. The normal stress
+/// of the threshold is the pressure plus the no-flux penalty's reaction (model/slip_law.hpp);
+/// with the pressure alone the block felt a quarter of its friction and ran 80 % beyond
+/// Coulomb at 35/20 deg. What is left is a drag: the normal traction of the Eulerian nodes under
+/// the moving block scatters node by node (by about its mean after the block has slid a few
+/// spacings), and the nodes in tension carry no friction while the others carry more. Measured
+/// -4.2, -11.5, -14.1, -22.6 % for the four cases below at this spacing (-7.5 % at 30/20 with a
+/// block 10 spacings high); the bound is that scatter's, 25 %, not the 3 % of the physics.
+TEST(SlidingBlock, SlidesAtTheCoulombAccelerationWithinTheBasalScatter) {
+    for (const auto& [theta, phi_b] :
+         {std::pair{15.0, 10.0}, {30.0, 20.0}, {35.0, 20.0}, {45.0, 30.0}}) {
+        const real ratio = sliding_block_ratio(theta, phi_b);
+        EXPECT_GT(ratio, 0.75) << theta << "/" << phi_b;
+        EXPECT_LT(ratio, 1.03) << theta << "/" << phi_b;
+    }
+}
+
 } // namespace
 } // namespace frana::test
 

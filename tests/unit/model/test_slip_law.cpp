@@ -34,13 +34,13 @@ TEST(SlipLaw, SlipCoefficientIsViscousPlusFriction) {
     EXPECT_NEAR(traction, 3.0 * u + 1e4 * 0.5 * -std::expm1(-ns * u), 1e-12 * traction);
 }
 
-TEST(SlipLaw, NormalStressIsThePressureOrTheRestingWeightOnTheSurface) {
-    // Inside the mass: p (never below 0).
-    EXPECT_EQ(fm::basal_normal_stress(250.0, false, 10.0, 9.81, 0.01), 250.0);
-    EXPECT_EQ(fm::basal_normal_stress(-5.0, false, 10.0, 9.81, 0.01), 0.0);
-    // On the free surface: at least the weight of the particles resting on it over its area.
-    EXPECT_NEAR(fm::basal_normal_stress(0.0, true, 2.0, 9.81, 0.01), 2.0 * 9.81 / 0.01, 1e-9);
-    EXPECT_EQ(fm::basal_normal_stress(5000.0, true, 2.0, 9.81, 0.01), 5000.0);
+TEST(SlipLaw, NormalStressIsThePressurePlusTheNoFluxReaction) {
+    // The pressure and the penalty's reaction add up; a node the mass pulls on carries none.
+    EXPECT_EQ(fm::basal_normal_stress(250.0, 0.0), 250.0);
+    EXPECT_EQ(fm::basal_normal_stress(250.0, 400.0), 650.0);
+    EXPECT_EQ(fm::basal_normal_stress(-300.0, 400.0), 100.0);
+    EXPECT_EQ(fm::basal_normal_stress(-5.0, 0.0), 0.0);
+    EXPECT_EQ(fm::basal_normal_stress(100.0, -400.0), 0.0);
 }
 
 TEST(SlipLaw, TableHoldsEachMaterialsLawOnEachSurface) {
