@@ -1,6 +1,7 @@
 #pragma once
 // Materials of a case, by name. The constitutive laws that use these parameters live one per
 // file beside this one; here is only what the case file declares.
+#include <numbers>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,7 +21,9 @@ struct Material {
     real viscosity = 0;      ///< Pa s (dynamic; the Bingham plastic viscosity; the frictional mu)
     real yield_stress = 0;   ///< Pa (bingham)
     real friction_angle = 0; ///< degrees (frictional)
-    real yield_alpha = 1;    ///< frictional: multiplier of p tan(phi) (seed default 1)
+    /// frictional: multiplier of p tan(phi); sqrt(3) makes phi the Mohr-Coulomb angle in
+    /// simple shear (model/frictional.hpp), 1 is the thesis' form
+    real yield_alpha = std::numbers::sqrt3;
     /// Counts as water for the envelopes (wetted area, water surface, run-up): the case key
     /// `water`, or a material that a [[gis.reservoir]] fills.
     bool water = false;

@@ -3,9 +3,20 @@
 // section 4 settles it:
 //   sigma_D = mu_f d,  mu_f = 2/3 [mu + alpha p+ tan(phi) (1 - exp(-N g)) / g],
 //   g = sqrt(2/3 d:d),  p+ = max(p, 0),  and mu_f -> 2/3 (mu + alpha p+ tan(phi) N) at g -> 0.
-// In simple shear (rate gdot: g = gdot / sqrt(3)) the yield stress is alpha p tan(phi) / sqrt(3);
-// alpha = 1 is the seed's default (its parameter values assume it), alpha = sqrt(3) matches
-// Mohr-Coulomb in simple shear.
+// In simple shear at rate gdot (d_xy = d_yx = gdot / 2, d:d = gdot^2 / 2, g = gdot / sqrt(3)) the
+// shear stress is mu_f gdot / 2 = (mu gdot + alpha p tan(phi) (1 - exp(-N g)) sqrt(3)) / 3, whose
+// rate-independent part is alpha p tan(phi) / sqrt(3). The stress is coaxial with the rate, so
+// the normal stress on the shear plane is p: with alpha = sqrt(3), the default, tau / sigma_n =
+// tan(phi), and phi is the angle a shear box or an infinite slope measures. The law is
+// sqrt(J2) = eta p with eta = alpha tan(phi) / sqrt(3); a Drucker-Prager cone fitted to
+// Mohr-Coulomb elsewhere takes alpha = sqrt(3) eta / tan(phi):
+// - triaxial compression, the outer cone, eta = 2 sqrt(3) sin(phi) / (3 - sin(phi)):
+//   alpha = 6 cos(phi) / (3 - sin(phi));
+// - triaxial extension, the inner cone, eta = 2 sqrt(3) sin(phi) / (3 + sin(phi)):
+//   alpha = 6 cos(phi) / (3 + sin(phi));
+// - plane strain at zero dilatancy, eta = sin(phi): alpha = sqrt(3) cos(phi).
+// alpha = 1 is the thesis' form, with which its friction angles were set: phi = 34 deg then
+// shears like 21 deg.
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -17,10 +28,10 @@
 namespace frana::model::frictional {
 
 struct Parameters {
-    real viscosity = 0;         ///< mu, Pa s, > 0
-    real friction_angle = 0;    ///< phi, degrees, in (0, 90)
-    real yield_alpha = 1;       ///< alpha, > 0
-    real regularisation = 1000; ///< N, s, > 0
+    real viscosity = 0;                     ///< mu, Pa s, > 0
+    real friction_angle = 0;                ///< phi, degrees, in (0, 90)
+    real yield_alpha = std::numbers::sqrt3; ///< alpha, > 0
+    real regularisation = 1000;             ///< N, s, > 0
 };
 
 inline void check(const Parameters& p, const std::string& where) {

@@ -355,7 +355,9 @@ TEST(BasalFriction, HoldsAMassWhereTheSlopeIsBelowTheBasalFrictionAngle) {
     EXPECT_GT(slides.x() - stuck.x(), 5 * h);
 }
 
-/// A stiff frictional block (phi = 60 deg, mu = 1e4 Pa s: it slides as one piece) 10 x 6 x 4
+/// A stiff frictional block (phi = 60 deg with alpha = 1, mu = 1e4 Pa s: it slides as one piece;
+/// with alpha = sqrt(3) it is stiffer still, and the basal scatter below larger: -24.2 % at
+/// 45/30 deg) 10 x 6 x 4
 /// spacings on a plane inclined theta (tilted gravity), with a pure Coulomb base (h_slip = 1e6 m,
 /// so the viscous part of the law is nil): its centroid moves by 1/2 g (sin theta - cos theta
 /// tan phi_b) t^2. Returns the displacement after 0.5 s over that.
@@ -383,6 +385,7 @@ model = "frictional"
 density = 2000
 viscosity = 1e4
 friction_angle = 60
+yield_alpha = 1
 [[block]]
 material = "rock"
 box = [[0.1, 0.05, 0.0], [0.2, 0.11, 0.04]]

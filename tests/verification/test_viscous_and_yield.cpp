@@ -68,13 +68,14 @@ const char* sand = R"(name = "soil"
 model = "frictional"
 density = 1430
 viscosity = 1.0
-friction_angle = 35)";
+friction_angle = 35
+yield_alpha = 1)";
 
 /// Sand filling an open box 0.2 x 0.1 m to 0.05 m deep, on the box's no-slip floor, gravity
 /// tilted by `tilt_deg` about y; the box is `box_height` high. A cohesionless block with free
 /// vertical faces cannot stand at any tilt: p = 0 on its faces, and so is its strength there,
 /// and the faces slump to the angle of repose. The box holds the sides, and the tilt acts on
-/// the free top surface as on an infinite slope: with the seed's alpha = 1 it yields at
+/// the free top surface as on an infinite slope: with the thesis' alpha = 1 it yields at
 /// tan(theta) = tan(phi) / sqrt(3), theta ~ 22 deg.
 std::string sand_box_case(const std::string& name, real tilt_deg, real box_height, real end) {
     return tilted_case_head(name, tilt_deg, end, 0.01) + fmt::format(R"([[material]]

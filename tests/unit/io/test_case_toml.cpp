@@ -1,5 +1,6 @@
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
 #include <variant>
 #include <vector>
@@ -322,13 +323,13 @@ TEST(CaseToml, OmittedKeysKeepTheDefaults) {
     EXPECT_FALSE(s.walls[0].slip);
 }
 
-TEST(CaseToml, FrictionalYieldAlphaDefaultsToOne) {
+TEST(CaseToml, FrictionalYieldAlphaDefaultsToMohrCoulombInSimpleShear) {
     Parts p;
     p.materials += "[[material]]\nname = \"sand\"\nmodel = \"frictional\"\ndensity = 1400\n"
                    "viscosity = 1\nfriction_angle = 30\n";
     const fm::CaseSpec s = parse(p);
     ASSERT_EQ(s.materials.size(), 2);
-    EXPECT_EQ(s.materials[1].yield_alpha, 1.0);
+    EXPECT_EQ(s.materials[1].yield_alpha, std::numbers::sqrt3);
     EXPECT_EQ(s.materials[1].friction_angle, 30.0);
 }
 

@@ -78,3 +78,15 @@ TEST(Rheology, CheckNamesTheMaterialAndTheKey) {
     EXPECT_THROW(fmo::check_material(w, N, "material[1]"), frana::InputError);
     EXPECT_NO_THROW(fmo::check_material(material(fmo::Rheology::bingham), N, "material[1]"));
 }
+
+TEST(Rheology, FrictionalDefaultShearsAtTheMohrCoulombAngle) {
+    // The default alpha: in simple shear tau / sigma_n = tan(phi), sigma_n = p on the shear
+    // plane, at any normal load (here two), once the viscous part mu gdot / 3 is taken off.
+    auto m = material(fmo::Rheology::frictional);
+    m.yield_alpha = fmo::Material{}.yield_alpha;
+    const real tan_phi = std::tan(35 * std::numbers::pi / 180), gdot = 10.0;
+    for (real p : {2e3, 5e4}) {
+        const real tau = simple_shear_stress(m, gdot, p) - m.viscosity * gdot / 3;
+        EXPECT_NEAR(tau / p, tan_phi, 1e-12) << p;
+    }
+}
