@@ -117,6 +117,54 @@ TEST(FrictionalBlock, FlowsAboveItsYieldAngle) {
 }
 
 namespace {
+/// The sand box with the default yield_alpha (sqrt 3): phi = 35 deg is then the Mohr-Coulomb
+/// angle in simple shear, and the free top surface, an infinite slope, yields at
+/// tan(theta) = tan(phi).
+std::string mohr_coulomb_sand_box_case(const std::string& name, real tilt_deg, real end,
+                                       const std::string& alpha = "") {
+    return tilted_case_head(name, tilt_deg, end, 0.01) + R"([[material]]
+name = "soil"
+model = "frictional"
+density = 1430
+viscosity = 1.0
+friction_angle = 35
+)" + alpha +
+           R"(
+[[block]]
+material = "soil"
+box = [[0.0, 0.0, 0.0], [0.2, 0.1, 0.05]]
+[[wall]]
+box = [[0.0, 0.0, 0.0], [0.2, 0.1, 0.12]]
+open_top = true
+)";
+}
+
+/// Downslope centroid displacement over h of the default sand box tilted `tilt_deg` for `end`.
+real mohr_coulomb_sand_box_moves(real tilt_deg, real end, const std::string& alpha = "") {
+    const real h = 0.01;
+    const std::string name =
+        fmt::format("sand_mc{}{}", std::lround(tilt_deg), alpha.empty() ? "" : "_a1");
+    const auto run = ft::run_case(
+        ft::write_case(name, mohr_coulomb_sand_box_case(name, tilt_deg, end, alpha)), name);
+    const Vec3 moved = ft::centroid(run.cloud()) - ft::centroid(run.initial);
+    std::printf("sand box (phi 35, %s) at %.0f deg: centroid moved %.3g h downslope in %.1f s, "
+                "volume %+.3f %%\n",
+                alpha.empty() ? "default alpha" : alpha.c_str(), tilt_deg, moved.x() / h, end,
+                100 * run.volume_change());
+    return moved.x() / h;
+}
+} // namespace
+
+/// The friction angle is the Mohr-Coulomb one by default: 3 deg below phi = 35 deg the sand
+/// holds (measured 0.005 h in 1 s), where with the thesis' alpha = 1 (threshold 22 deg) the same
+/// box flows (1.1 h in 0.5 s). Above phi the box's end walls hold the layer: 10 deg above it
+/// moved 0.1 h in 0.5 s, 20 deg above 3 h, so this box does not bound the threshold from above.
+TEST(FrictionalBlock, DefaultHoldsBelowItsFrictionAngleWhereTheThesisFormFlows) {
+    EXPECT_LT(mohr_coulomb_sand_box_moves(32, 1.0), 1.0);
+    EXPECT_GT(mohr_coulomb_sand_box_moves(32, 0.5, "yield_alpha = 1"), 0.5);
+}
+
+namespace {
 /// A Bingham layer 0.2 m long, 0.1 m wide and H = 0.05 m deep in a channel of no-slip side
 /// walls and floor tilted by 30 deg, with free faces up- and downslope. On the whole layer,
 /// the driving force rho g sin(30 deg) A (A = 0.1 x 0.05 m2 the cross-section) meets the yield
