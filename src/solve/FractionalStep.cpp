@@ -101,13 +101,23 @@ void FractionalStep::prepare_iterations(const model::ParticleCloud& cloud,
     momentum_.build(s, eulerian_);
     // The iterations start from the velocity extrapolated with the last step's rate,
     // v^n + dt a^n: the mesh of the first iteration then sits within O(dt^2) of the converged
-    // one, and a smooth flow meets picard_tol in one iteration.
+    // one, and a smooth flow meets picard_tol in one iteration. An Eulerian node solved in the
+    // last step extrapolates its tangential velocity too: the friction threshold is
+    // linearised at the iterate's slip speed, and a sliding block whose base started each
+    // step from v^n felt its friction's lag as drag (-22.6 % of Coulomb's displacement at
+    // 45/30 deg; -15.6 % with it).
     if (params_.extrapolate) {
         const auto a = cloud.acceleration();
         parallel_for(n, [&](index_t eq) {
-            if (s.fixed[eq] || s.dirichlet[eq]) return;
-            for (int i = 0; i < 3; ++i)
-                s.v_iter[i][eq] = s.v_old[i][eq] + s.dt * a[s.dofs.node(eq)][i];
+            const index_t node = s.dofs.node(eq);
+            if (s.dirichlet[eq]) return;
+            Vec3 rate(a[node][0], a[node][1], a[node][2]);
+            if (s.fixed[eq]) {
+                const index_t b = eulerian_.slot(eq);
+                if (b == invalid_index || !cloud.has(node, model::NodeFlag::solved)) return;
+                rate -= eulerian_.node(b).held * rate;
+            }
+            for (int i = 0; i < 3; ++i) s.v_iter[i][eq] = s.v_old[i][eq] + s.dt * rate[i];
         });
     }
     report.basal_nodes = 0;

@@ -410,16 +410,17 @@ slip = [{{material = "rock", h_slip = 1e6, friction_angle = {5}}}]
 /// The basal friction of a mass sliding with its whole base at the threshold. The normal stress
 /// of the threshold is the pressure plus the no-flux penalty's reaction (model/slip_law.hpp);
 /// with the pressure alone the block felt a quarter of its friction and ran 80 % beyond
-/// Coulomb at 35/20 deg. What is left is a drag: the normal traction of the Eulerian nodes under
-/// the moving block scatters node by node (by about its mean after the block has slid a few
-/// spacings), and the nodes in tension carry no friction while the others carry more. Measured
-/// -4.2, -11.5, -14.1, -22.6 % for the four cases below at this spacing (-7.5 % at 30/20 with a
-/// block 10 spacings high); the bound is that scatter's, 25 %, not the 3 % of the physics.
+/// Coulomb at 35/20 deg. The basal nodes' iterate starts each step extrapolated, as the moving
+/// nodes' does; from v^n the block came 4-23 % short. What is left grows with the speed: the
+/// normal traction of the Eulerian nodes under the moving block scatters node by node, and the
+/// nodes in tension carry no friction while the others carry more (docs/basal-slip.md).
+/// Measured -0.3, -3.3, -5.7, -15.6 % for the four cases below at this spacing; the bound is
+/// that scatter's at 45 deg, 20 %, not the 3 % of the physics.
 TEST(SlidingBlock, SlidesAtTheCoulombAccelerationWithinTheBasalScatter) {
     for (const auto& [theta, phi_b] :
          {std::pair{15.0, 10.0}, {30.0, 20.0}, {35.0, 20.0}, {45.0, 30.0}}) {
         const real ratio = sliding_block_ratio(theta, phi_b);
-        EXPECT_GT(ratio, 0.75) << theta << "/" << phi_b;
+        EXPECT_GT(ratio, 0.80) << theta << "/" << phi_b;
         EXPECT_LT(ratio, 1.03) << theta << "/" << phi_b;
     }
 }
